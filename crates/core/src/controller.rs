@@ -1,0 +1,413 @@
+//! The multi-drive controller (sections 4.1-4.3): one `SensorFrame` in, one
+//! `MotorCommand` out, learning as it goes. No allocation per step.
+
+use crate::equations::{self as eq, GaussianKernel, MapGeometry};
+use crate::{
+    Credit, Error, MapLearning, MotorCommand, Params, SNAPSHOT_FORMAT, STATE_VERSION, SensorFrame,
+    SensorLayout, Snapshot, State, Wheels,
+};
+
+/// The drive that won the sensory-drive heterarchy (section 4.2).
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Drive {
+    /// Fear: survival signal always on, UCS = collision, population P-, eq 7.
+    Fear,
+    /// Pleasure: gated by hunger, UCS = light reward, population P+, eq 11.
+    Pleasure,
+}
+
+/// What happened inside the last step, for experiments and figures.
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub struct Diagnostics {
+    /// The collision UCS of eq 2 fired.
+    pub collision_ucs: bool,
+    /// The light reward UCS fired.
+    pub reward: bool,
+    /// The drive that released incentive motivation, if any.
+    pub winner_drive: Option<Drive>,
+    /// Fractional desired node n_d (eq 6).
+    pub desired_node: f64,
+    /// G, peak of the desired Gaussian.
+    pub g: usize,
+    /// J, the executed node.
+    pub j: usize,
+    /// The map learned (eq 7 or eq 11) this step.
+    pub map_learned: bool,
+    /// Food intake this step (hunger cycle).
+    pub eating: f64,
+    /// The food dipole's output (Fig 9's Eat/Fast).
+    pub food: f64,
+}
+
+/// The conditioning network for one robot.
+#[derive(Debug, Clone)]
+pub struct Controller {
+    params: Params,
+    layout: SensorLayout,
+    wheels: Wheels,
+    geometry: MapGeometry,
+    kernel: GaussianKernel,
+    /// Each CS's (gain, offset): I = clamp(offset + gain * reading, 0, 1).
+    affine: Vec<(f64, f64)>,
+    state: State,
+    learning: bool,
+    last: Diagnostics,
+    // Scratch, sized once: no allocation in `step`.
+    input: Vec<f64>,
+    x: Vec<f64>,
+    x2: Vec<f64>,
+    gx: Vec<f64>,
+    gx_key: Option<u64>,
+    xm: Vec<f64>,
+    target: Vec<f64>,
+    target2: Vec<f64>,
+}
+
+impl Controller {
+    /// A controller with zero weights, learning on.
+    pub fn new(params: Params, layout: SensorLayout, wheels: Wheels) -> Result<Self, Error> {
+        params.validate()?;
+        layout.validate()?;
+        wheels.validate()?;
+        let state = State::new(&params, layout.len());
+        Ok(Self::assemble(params, layout, wheels, state))
+    }
+
+    /// A controller that continues from a saved state.
+    pub fn from_state(
+        params: Params,
+        layout: SensorLayout,
+        wheels: Wheels,
+        state: State,
+    ) -> Result<Self, Error> {
+        params.validate()?;
+        layout.validate()?;
+        wheels.validate()?;
+        state.check(layout.len(), params.nodes)?;
+        Ok(Self::assemble(params, layout, wheels, state))
+    }
+
+    /// A controller from a whole saved document.
+    pub fn from_snapshot(s: Snapshot) -> Result<Self, Error> {
+        if s.format != SNAPSHOT_FORMAT {
+            return Err(Error::State(format!(
+                "format is {:?}, expected {SNAPSHOT_FORMAT:?}",
+                s.format
+            )));
+        }
+        if s.version != STATE_VERSION {
+            return Err(Error::State(format!(
+                "snapshot version {} is not the supported version {STATE_VERSION}",
+                s.version
+            )));
+        }
+        Self::from_state(s.params, s.layout, s.wheels, s.state)
+    }
+
+    fn assemble(params: Params, layout: SensorLayout, wheels: Wheels, state: State) -> Self {
+        let (cs, n) = (layout.len(), params.nodes);
+        let geometry = MapGeometry {
+            nodes: n,
+            a_w: params.a_w,
+            w_m: params.w_m,
+        };
+        let kernel = GaussianKernel::new(params.sigma);
+        let affine = layout
+            .proximity
+            .iter()
+            .chain(&layout.light)
+            .map(|p| p.affine())
+            .collect();
+        Self {
+            params,
+            layout,
+            wheels,
+            geometry,
+            kernel,
+            affine,
+            state,
+            learning: true,
+            last: Diagnostics::default(),
+            input: vec![0.0; cs],
+            x: vec![0.0; cs],
+            x2: vec![0.0; cs],
+            gx: vec![0.0; n],
+            gx_key: None,
+            xm: vec![0.0; n],
+            target: vec![0.0; n],
+            target2: vec![0.0; n],
+        }
+    }
+
+    /// The whole controller as one saveable document.
+    pub fn snapshot(&self) -> Snapshot {
+        Snapshot {
+            format: SNAPSHOT_FORMAT.into(),
+            version: STATE_VERSION,
+            params: self.params.clone(),
+            layout: self.layout.clone(),
+            wheels: self.wheels,
+            state: self.state.clone(),
+        }
+    }
+
+    /// The learned state.
+    pub fn state(&self) -> &State {
+        &self.state
+    }
+
+    /// The constants.
+    pub fn params(&self) -> &Params {
+        &self.params
+    }
+
+    /// The sensor layout.
+    pub fn layout(&self) -> &SensorLayout {
+        &self.layout
+    }
+
+    /// The wheel geometry.
+    pub fn wheels(&self) -> &Wheels {
+        &self.wheels
+    }
+
+    /// The angular-velocity map's geometry (eqs 6, 10).
+    pub fn geometry(&self) -> &MapGeometry {
+        &self.geometry
+    }
+
+    /// Is learning on? Off is evaluation mode: the weights are left untouched.
+    pub fn learning(&self) -> bool {
+        self.learning
+    }
+
+    /// Switch learning on or off without touching the weights.
+    pub fn set_learning(&mut self, on: bool) {
+        self.learning = on;
+    }
+
+    /// Forget everything learned: zero weights, dipoles at rest.
+    pub fn reset(&mut self) {
+        self.state = State::new(&self.params, self.layout.len());
+        self.gx_key = None;
+        self.last = Diagnostics::default();
+    }
+
+    /// What happened inside the last step.
+    pub fn diagnostics(&self) -> &Diagnostics {
+        &self.last
+    }
+
+    /// The STM activities x1 (after the trace) the last step used: proximity CSs
+    /// first, then light CSs.
+    pub fn stm(&self) -> &[f64] {
+        &self.x
+    }
+
+    /// The target angle that makes node `k` the desired node: how the training
+    /// protocol of section 5 "turns on" one node of the map.
+    pub fn target_angle_for_node(&self, k: usize) -> f64 {
+        let k = k.min(self.params.nodes - 1);
+        let alpha = self.geometry.eq10_angular_velocity(k);
+        if self.params.target_gain != 0.0 {
+            alpha / self.params.target_gain
+        } else {
+            0.0
+        }
+    }
+
+    fn check_frame(&self, f: &SensorFrame) -> Result<(), Error> {
+        let groups = [
+            ("proximity", &f.proximity, self.layout.proximity.len()),
+            ("light", &f.light, self.layout.light.len()),
+        ];
+        for (field, v, expected) in groups {
+            if v.len() != expected {
+                return Err(Error::Length {
+                    field,
+                    expected,
+                    got: v.len(),
+                });
+            }
+            if let Some((index, &value)) = v.iter().enumerate().find(|(_, r)| !r.is_finite()) {
+                return Err(Error::NonFinite {
+                    field,
+                    index,
+                    value,
+                });
+            }
+        }
+        if !f.target_angle.is_finite() {
+            return Err(Error::NonFinite {
+                field: "target_angle",
+                index: 0,
+                value: f.target_angle,
+            });
+        }
+        Ok(())
+    }
+
+    /// One cycle of the network: sense, drive competition, map, learning, wheels.
+    pub fn step(&mut self, frame: &SensorFrame) -> Result<MotorCommand, Error> {
+        self.check_frame(frame)?;
+        let p = &self.params;
+        let np = self.layout.proximity.len();
+        let st = &mut self.state;
+
+        // Eq 1 per modality: proximity CSs compete among themselves, light CSs likewise.
+        let readings = frame.proximity.iter().chain(&frame.light);
+        for ((i, &(gain, offset)), &r) in self.input.iter_mut().zip(&self.affine).zip(readings) {
+            *i = (offset + gain * r).clamp(0.0, 1.0);
+        }
+        eq::eq1_stm(&self.input[..np], p.a, &mut self.x[..np]);
+        eq::eq1_stm(&self.input[np..], p.a, &mut self.x[np..]);
+
+        // The STM trace of x1 (d = 0: eq 1 exactly).
+        let d = p.stm_trace;
+        let trace = st.trace.as_mut_slice();
+        if d > 0.0 {
+            if !(p.trace_freeze_on_collision && frame.collision) {
+                for (t, &x) in trace.iter_mut().zip(&self.x) {
+                    *t = d * *t + (1.0 - d) * x;
+                }
+            }
+            self.x.copy_from_slice(trace);
+        } else {
+            trace.copy_from_slice(&self.x);
+        }
+
+        // The two UCSs: a collision (onset), a rise in light.
+        let collision_ucs = frame.collision && !(p.ucs_onset_only && st.last_collision);
+        let light = &self.input[np..];
+        let brightness: f64 = light.iter().sum();
+        let reward = !light.is_empty()
+            && st
+                .last_brightness
+                .is_some_and(|b| brightness - b > p.reward_threshold);
+
+        // Hunger homeostatic signal (section 4.3), or always on (section 4.2).
+        let (hunger, hungry, eating, food) = if p.hunger_cycle {
+            let food_present = light.iter().any(|&i| i >= p.hunger.food_level);
+            let s = st.hunger.step(food_present, &p.hunger);
+            (s.hunger, s.hunger > 0.0, s.eating, s.food)
+        } else {
+            (1.0, true, 0.0, 0.0)
+        };
+
+        // Eq 2 for both drives; the heterarchy lets the stronger one win.
+        let fear = eq::eq2_drive(
+            &self.x,
+            st.z_fear.as_slice(),
+            p.t_y,
+            f64::from(collision_ucs),
+        );
+        let pleasure = if hungry {
+            eq::eq2_drive(&self.x, st.z_pleasure.as_slice(), p.t_y, f64::from(reward))
+        } else {
+            -p.t_y
+        };
+        let winner_drive = if fear > 0.0 && fear >= pleasure {
+            Some(Drive::Fear)
+        } else if pleasure > 0.0 {
+            Some(Drive::Pleasure)
+        } else {
+            None
+        };
+
+        // Eqs 6 and 8: the desired Gaussian (cached while n_d is unchanged).
+        let n_d = self.geometry.eq6_node(p.target_gain * frame.target_angle);
+        if self.gx_key != Some(n_d.to_bits()) {
+            self.kernel.map(n_d, &mut self.gx);
+            self.gx_key = Some(n_d.to_bits());
+        }
+        let g = eq::argmax(&self.gx);
+
+        // Eqs 3 and 9: the winner's polyvalent cells add their learned Gaussian.
+        let zm = match winner_drive {
+            Some(Drive::Fear) => Some(&mut st.zm_fear),
+            Some(Drive::Pleasure) => Some(&mut st.zm_pleasure),
+            None => None,
+        };
+        match &zm {
+            Some(zm) => {
+                eq::eq3_polyvalent(&self.x, 1.0, &mut self.x2);
+                eq::eq9_map(&self.gx, &self.x2, zm.as_slice(), &mut self.xm);
+            }
+            None => self.xm.copy_from_slice(&self.gx),
+        }
+        // Eq 10: the winning node's angular velocity.
+        let j = eq::argmax(&self.xm);
+        let omega = self.geometry.eq10_angular_velocity(j);
+
+        // Learning: eq 5 for each drive, eq 7 or 11 for the winner's population.
+        let mut map_learned = false;
+        if self.learning {
+            eq::eq5_drive_learning(st.z_fear.as_mut_slice(), &self.x, p.l, p.p, eq::eq4_f(fear));
+            eq::eq5_drive_learning(
+                st.z_pleasure.as_mut_slice(),
+                &self.x,
+                p.l,
+                p.p,
+                eq::eq4_f(pleasure),
+            );
+            if let (Some(drive), Some(zm)) = (winner_drive, zm) {
+                let ucs = match drive {
+                    Drive::Fear => collision_ucs,
+                    Drive::Pleasure => reward,
+                };
+                if ucs || p.map_learning == MapLearning::DriveFiring {
+                    let executed = st.last_winner.map_or(j, |w| w as usize);
+                    match p.credit {
+                        Credit::Desired => eq::credit_profile(&self.gx, g, &mut self.target),
+                        Credit::Executed | Credit::Both => {
+                            self.kernel.map(executed as f64, &mut self.target2);
+                            eq::credit_profile(&self.target2, executed, &mut self.target);
+                            if p.credit == Credit::Both {
+                                eq::credit_profile(&self.gx, g, &mut self.target2);
+                                for (t, &t2) in self.target.iter_mut().zip(&self.target2) {
+                                    *t = t.max(t2);
+                                }
+                            }
+                        }
+                    }
+                    match drive {
+                        Drive::Fear => {
+                            eq::eq7_inhibitory(zm.as_mut_slice(), &self.x2, &self.target, p.m)
+                        }
+                        Drive::Pleasure => {
+                            eq::eq11_excitatory(zm.as_mut_slice(), &self.x2, &self.target, p.m)
+                        }
+                    }
+                    map_learned = true;
+                }
+            }
+        }
+
+        st.last_collision = frame.collision;
+        st.last_brightness = Some(brightness);
+        st.last_winner = Some(j as u32);
+        st.steps += 1;
+        self.last = Diagnostics {
+            collision_ucs,
+            reward,
+            winner_drive,
+            desired_node: n_d,
+            g,
+            j,
+            map_learned,
+            eating,
+            food,
+        };
+
+        let (wheel_left, wheel_right) = self.wheels.decompose(self.wheels.cruise_speed, omega);
+        Ok(MotorCommand {
+            omega,
+            wheel_left,
+            wheel_right,
+            winner: j as u32,
+            fear,
+            pleasure,
+            hunger,
+        })
+    }
+}

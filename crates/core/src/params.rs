@@ -1,0 +1,256 @@
+//! Every constant of the model in one serde struct, with documented defaults.
+//!
+//! The paper publishes no parameter values. Each default below says where it
+//! comes from: the paper's text, the independent prototype reported in the
+//! simulator issue, or our own tuning (the `operant experiment sweep` run).
+//! Every departure from the printed equations is an option here, with the
+//! paper's literal form still selectable.
+
+use crate::Error;
+use serde::{Deserialize, Serialize};
+
+/// Which step teaches the angular-velocity map (eq 7 for fear, eq 11 for pleasure).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum MapLearning {
+    /// Only on steps where the drive's UCS is present (a collision onset, a light
+    /// reward). The prototype found this necessary: secondary learning smears the map.
+    UcsOnly,
+    /// On every step the drive wins (f(y) = 1), as eqs 7 and 11 are printed.
+    DriveFiring,
+}
+
+/// Which node of the angular-velocity map eqs 7 and 11 credit.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum Credit {
+    /// G(t), the peak of the desired Gaussian, as printed.
+    Desired,
+    /// J(t-1), the node whose command was executing when the UCS arrived.
+    Executed,
+    /// Both: the learning target is the larger of the two credit profiles.
+    Both,
+}
+
+/// The gated-dipole hunger cycle of section 4.3 (Figs 7-9).
+///
+/// Food dipole (nonlinear, transmitter depleted by S^2): tonic input
+/// `food_tonic`, phasic input `eat_rate` while eating. Hunger dipole (linear):
+/// on-channel `hunger_tonic + hunger_need`, off-channel `hunger_tonic +
+/// satiety_gain * [-food]+`. Defaults were found by a grid search so that
+/// fullness lasts about 150 time units after a small meal and about 250 after a
+/// full one (Fig 9), strictly increasing in meal size.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(default, deny_unknown_fields)]
+pub struct HungerParams {
+    /// Tonic arousal of both food-dipole channels.
+    pub food_tonic: f64,
+    /// Phasic input to the food dipole's on-channel while eating.
+    pub eat_rate: f64,
+    /// Transmitter recovery rate of the food dipole (per time unit).
+    pub food_recovery: f64,
+    /// Transmitter depletion rate of the food dipole (times S^2).
+    pub food_depletion: f64,
+    /// Tonic arousal of both hunger-dipole channels.
+    pub hunger_tonic: f64,
+    /// Constant need added to the hunger on-channel: hunger returns when fullness fades.
+    pub hunger_need: f64,
+    /// Gain from the food dipole's rebound (satiety) to the hunger off-channel.
+    pub satiety_gain: f64,
+    /// Transmitter recovery rate of the hunger dipole.
+    pub hunger_recovery: f64,
+    /// Transmitter depletion rate of the hunger dipole (times S).
+    pub hunger_depletion: f64,
+    /// Normalised brightness (0..1) of the brightest light CS at which food is present.
+    pub food_level: f64,
+    /// Time units per controller step for the dipoles' Euler integration.
+    pub dt: f64,
+}
+
+impl Default for HungerParams {
+    fn default() -> Self {
+        Self {
+            food_tonic: 0.5,
+            eat_rate: 1.0,
+            food_recovery: 0.006,
+            food_depletion: 0.01,
+            hunger_tonic: 0.5,
+            hunger_need: 0.05,
+            satiety_gain: 4.0,
+            hunger_recovery: 0.005,
+            hunger_depletion: 0.005,
+            food_level: 0.8,
+            dt: 1.0,
+        }
+    }
+}
+
+/// All constants of the network (eqs 1-11, sections 4.2 and 4.3).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(default, deny_unknown_fields)]
+pub struct Params {
+    /// N, nodes in the angular-velocity map (Fig 3). The paper used 11; the
+    /// prototype needed few nodes (7) for the map to turn the robot at all.
+    pub nodes: usize,
+    /// sigma of the map's Gaussian (eq 8), in nodes. Prototype: 20, broad
+    /// against the node spacing, so that the learned inhibition picks the node.
+    pub sigma: f64,
+    /// a_w, slope of the map's sigmoid (eqs 6, 10).
+    pub a_w: f64,
+    /// w_m, the maximum angular velocity constant (eqs 6, 10), rad/s. The outer
+    /// node turns at w_m / (2 a_w); prototype: 8 rad/s.
+    pub w_m: f64,
+    /// A, the shunting constant of sensory STM: x_i = I_i / (A + sum_j I_j).
+    /// A = 0 is eq 1 as printed, which is scale-invariant (a faint far obstacle
+    /// gives the same pattern as a near one); A > 0 lets x grow with proximity.
+    /// Inputs are normalised to 0..1 by each CS's full scale, so A is
+    /// dimensionless. Prototype: 1000 for 0..1023 readings, about 1.0 here.
+    pub a: f64,
+    /// T_y, the drive threshold (eq 2). Prototype: 0.02.
+    pub t_y: f64,
+    /// L, decay of CS-to-drive weights per step (eq 5).
+    pub l: f64,
+    /// P, learning rate of CS-to-drive weights (eq 5).
+    pub p: f64,
+    /// M, learning rate of polyvalent-cell-to-map weights (eqs 7, 11); at most 1
+    /// so that the weights stay in [-1, 0] and [0, 1].
+    pub m: f64,
+    /// Reward UCS: a rise of summed normalised light input above this in one step.
+    pub reward_threshold: f64,
+    /// Gain from the target angle (rad) to the desired angular velocity alpha (rad/s):
+    /// "the angular velocity is proportional to the angle between the robot's
+    /// heading and the target" (section 4.1).
+    pub target_gain: f64,
+    /// Decay of the STM trace of x1 (0 gives eq 1 exactly). With d > 0 the
+    /// network uses x~(t) = d x~(t-1) + (1-d) x1(t), so that the pattern just
+    /// before a collision is what the UCS meets.
+    pub stm_trace: f64,
+    /// With `stm_trace` > 0: hold the trace while in collision, so the UCS meets
+    /// the pattern of the step before contact.
+    pub trace_freeze_on_collision: bool,
+    /// UCS of eq 2 only at a collision's onset (one learning step per collision
+    /// event) rather than on every step spent in contact.
+    pub ucs_onset_only: bool,
+    /// When eqs 7 and 11 learn.
+    pub map_learning: MapLearning,
+    /// Which node eqs 7 and 11 credit.
+    pub credit: Credit,
+    /// Run the gated-dipole hunger cycle (section 4.3). Off: hunger is always
+    /// on, the simplification of section 4.2.
+    pub hunger_cycle: bool,
+    /// Constants of the hunger cycle.
+    pub hunger: HungerParams,
+}
+
+impl Default for Params {
+    fn default() -> Self {
+        Self {
+            nodes: 7,
+            sigma: 20.0,
+            a_w: 0.5,
+            w_m: 8.0,
+            a: 1.0,
+            t_y: 0.02,
+            l: 0.999,
+            p: 0.2,
+            m: 0.5,
+            reward_threshold: 0.02,
+            target_gain: 1.0,
+            stm_trace: 0.8,
+            trace_freeze_on_collision: true,
+            ucs_onset_only: true,
+            map_learning: MapLearning::UcsOnly,
+            credit: Credit::Both,
+            hunger_cycle: false,
+            hunger: HungerParams::default(),
+        }
+    }
+}
+
+impl Params {
+    /// The paper's equations exactly as printed: eq 1 (A = 0, no trace), eq 7 on
+    /// every drive firing, credit to G, a UCS on every step in contact, N = 11.
+    pub fn literal() -> Self {
+        Self {
+            nodes: 11,
+            sigma: 1.0,
+            a: 0.0,
+            stm_trace: 0.0,
+            trace_freeze_on_collision: false,
+            ucs_onset_only: false,
+            map_learning: MapLearning::DriveFiring,
+            credit: Credit::Desired,
+            ..Self::default()
+        }
+    }
+
+    /// Check every constant; the controller refuses parameters that fail.
+    pub fn validate(&self) -> Result<(), Error> {
+        fn check(name: &'static str, value: f64, ok: bool, why: &'static str) -> Result<(), Error> {
+            if value.is_finite() && ok {
+                Ok(())
+            } else {
+                Err(Error::Param { name, value, why })
+            }
+        }
+        let h = &self.hunger;
+        check(
+            "nodes",
+            self.nodes as f64,
+            (2..=4096).contains(&self.nodes),
+            "must be 2..=4096",
+        )?;
+        check("sigma", self.sigma, self.sigma > 0.0, "must be > 0")?;
+        check("a_w", self.a_w, self.a_w > 0.0, "must be > 0")?;
+        check("w_m", self.w_m, self.w_m > 0.0, "must be > 0")?;
+        check("a", self.a, self.a >= 0.0, "must be >= 0")?;
+        check("t_y", self.t_y, true, "must be finite")?;
+        check(
+            "l",
+            self.l,
+            (0.0..=1.0).contains(&self.l),
+            "must be in [0, 1]",
+        )?;
+        check("p", self.p, self.p >= 0.0, "must be >= 0")?;
+        check(
+            "m",
+            self.m,
+            (0.0..=1.0).contains(&self.m),
+            "must be in [0, 1]",
+        )?;
+        check(
+            "reward_threshold",
+            self.reward_threshold,
+            true,
+            "must be finite",
+        )?;
+        check("target_gain", self.target_gain, true, "must be finite")?;
+        check(
+            "stm_trace",
+            self.stm_trace,
+            (0.0..1.0).contains(&self.stm_trace),
+            "must be in [0, 1)",
+        )?;
+        for (name, v) in [
+            ("hunger.food_tonic", h.food_tonic),
+            ("hunger.eat_rate", h.eat_rate),
+            ("hunger.food_recovery", h.food_recovery),
+            ("hunger.food_depletion", h.food_depletion),
+            ("hunger.hunger_tonic", h.hunger_tonic),
+            ("hunger.hunger_need", h.hunger_need),
+            ("hunger.satiety_gain", h.satiety_gain),
+            ("hunger.hunger_recovery", h.hunger_recovery),
+            ("hunger.hunger_depletion", h.hunger_depletion),
+            ("hunger.dt", h.dt),
+        ] {
+            check(name, v, v >= 0.0, "must be >= 0")?;
+        }
+        check(
+            "hunger.food_level",
+            h.food_level,
+            (0.0..=1.0).contains(&h.food_level),
+            "must be in [0, 1]",
+        )?;
+        Ok(())
+    }
+}

@@ -1,0 +1,272 @@
+//! The whole network on scripted frames: peak shift away from punished turns
+//! (Fig 4, eqs 7 and 9), toward rewarded ones (Fig 5, eq 11), evaluation mode.
+
+mod common;
+use common::*;
+use operant_core::{Controller, Drive, Params, SensorLayout, Wheels};
+
+fn khepera(params: Params) -> Controller {
+    Controller::new(params, SensorLayout::khepera(), Wheels::khepera()).unwrap()
+}
+
+/// Collide `times` times with `pattern` while the map's desired node is `node`.
+fn punish(c: &mut Controller, pattern: [f64; 8], node: usize, times: usize) {
+    let angle = c.target_angle_for_node(node);
+    for _ in 0..times {
+        for _ in 0..5 {
+            c.step(&khepera_frame(pattern, false, angle)).unwrap();
+        }
+        c.step(&khepera_frame(pattern, true, angle)).unwrap();
+        assert!(c.diagnostics().collision_ucs);
+        for _ in 0..3 {
+            c.step(&khepera_frame(CLEAR, false, 0.0)).unwrap();
+        }
+    }
+}
+
+fn khepera_frame(prox: [f64; 8], collision: bool, angle: f64) -> operant_core::SensorFrame {
+    common::khepera(prox, DARK, collision, angle)
+}
+
+fn settle(c: &mut Controller, pattern: [f64; 8]) -> operant_core::MotorCommand {
+    let mut cmd = Default::default();
+    for _ in 0..10 {
+        cmd = c.step(&khepera_frame(pattern, false, 0.0)).unwrap();
+    }
+    cmd
+}
+
+#[test]
+fn untrained_robot_goes_straight_past_an_obstacle() {
+    let mut c = khepera(Params::default());
+    let cmd = settle(&mut c, RIGHT);
+    assert_eq!(cmd.omega, 0.0);
+    assert!(cmd.fear < 0.0, "no drive without learning: {}", cmd.fear);
+    assert_eq!(cmd.wheel_left, cmd.wheel_right);
+}
+
+#[test]
+fn eq7_punished_right_turn_shifts_the_peak_left_fig4() {
+    let mut c = khepera(Params::default());
+    let right_turn = 1; // of 7 nodes: clockwise
+    punish(&mut c, RIGHT, right_turn, 8);
+    c.set_learning(false);
+    let cmd = settle(&mut c, RIGHT);
+    assert!(
+        cmd.fear > 0.0,
+        "the CSs alone now fire the fear drive (eq 2)"
+    );
+    assert_eq!(c.diagnostics().winner_drive, Some(Drive::Fear));
+    assert!(
+        cmd.omega > 0.0,
+        "turns left, away from the obstacle: omega = {}",
+        cmd.omega
+    );
+    assert!(cmd.wheel_right > cmd.wheel_left);
+    // With the obstacle gone and the STM trace faded, straight on again.
+    settle(&mut c, CLEAR);
+    settle(&mut c, CLEAR);
+    assert_eq!(settle(&mut c, CLEAR).omega, 0.0);
+}
+
+#[test]
+fn eq7_punished_left_turn_shifts_the_peak_right() {
+    let mut c = khepera(Params::default());
+    punish(&mut c, LEFT, 5, 8);
+    c.set_learning(false);
+    assert!(settle(&mut c, LEFT).omega < 0.0);
+}
+
+#[test]
+fn literal_params_learn_on_every_firing_and_still_bound_weights() {
+    let mut c = khepera(Params::literal());
+    punish(&mut c, RIGHT, 2, 8);
+    let zm = &c.state().zm_fear;
+    assert!(zm.iter().any(|&z| z < 0.0));
+    assert!(zm.iter().all(|&z| (-1.0..=0.0).contains(&z)));
+}
+
+#[test]
+fn eq11_rewarded_left_turn_toward_light_fig5() {
+    let mut c = khepera(Params::default());
+    let left_turn = 5;
+    let angle = c.target_angle_for_node(left_turn);
+    for _ in 0..10 {
+        // Darkness, then the light appears at the left while turning left: a rise in light.
+        for _ in 0..3 {
+            c.step(&common::khepera(CLEAR, DARK, false, angle)).unwrap();
+        }
+        c.step(&common::khepera(CLEAR, LIGHT_LEFT, false, angle))
+            .unwrap();
+        assert!(c.diagnostics().reward);
+        assert_eq!(c.diagnostics().winner_drive, Some(Drive::Pleasure));
+    }
+    assert!(
+        c.state()
+            .zm_pleasure
+            .iter()
+            .all(|&z| (0.0..=1.0).contains(&z))
+    );
+    c.set_learning(false);
+    let mut cmd = Default::default();
+    for _ in 0..10 {
+        cmd = c
+            .step(&common::khepera(CLEAR, LIGHT_LEFT, false, 0.0))
+            .unwrap();
+    }
+    assert!(cmd.pleasure > 0.0);
+    assert!(cmd.omega > 0.0, "turns toward the light: {}", cmd.omega);
+}
+
+#[test]
+fn evaluation_mode_leaves_weights_untouched() {
+    let mut c = khepera(Params::default());
+    punish(&mut c, RIGHT, 1, 3);
+    let before = c.state().clone();
+    c.set_learning(false);
+    punish(&mut c, LEFT, 5, 3);
+    let after = c.state();
+    assert_eq!(before.zm_fear, after.zm_fear);
+    assert_eq!(before.z_fear, after.z_fear);
+    assert_eq!(before.zm_pleasure, after.zm_pleasure);
+    c.set_learning(true);
+    punish(&mut c, LEFT, 5, 1);
+    assert_ne!(before.zm_fear, c.state().zm_fear);
+}
+
+#[test]
+fn one_learning_step_per_collision_event() {
+    let mut c = khepera(Params::default());
+    for _ in 0..5 {
+        c.step(&khepera_frame(RIGHT, false, 0.0)).unwrap();
+    }
+    let mut ucs = 0;
+    for _ in 0..10 {
+        c.step(&khepera_frame(RIGHT, true, 0.0)).unwrap();
+        ucs += c.diagnostics().collision_ucs as usize;
+    }
+    assert_eq!(ucs, 1, "a robot stuck in contact is one collision");
+    let mut c = khepera(Params {
+        ucs_onset_only: false,
+        ..Params::default()
+    });
+    let mut ucs = 0;
+    for _ in 0..10 {
+        c.step(&khepera_frame(RIGHT, true, 0.0)).unwrap();
+        ucs += c.diagnostics().collision_ucs as usize;
+    }
+    assert_eq!(ucs, 10, "the literal UCS fires on every step in contact");
+}
+
+#[test]
+fn target_angle_steers_through_the_map_section5() {
+    let mut c = khepera(Params::default());
+    for k in 0..7 {
+        let cmd = c
+            .step(&khepera_frame(CLEAR, false, c.target_angle_for_node(k)))
+            .unwrap();
+        assert_eq!(cmd.winner as usize, k);
+        assert_eq!(cmd.omega, c.geometry().eq10_angular_velocity(k));
+    }
+    let left = c.step(&khepera_frame(CLEAR, false, 0.4)).unwrap();
+    assert!(left.omega > 0.0);
+}
+
+#[test]
+fn bad_frames_are_typed_errors_and_change_nothing() {
+    use operant_core::Error;
+    let mut c = khepera(Params::default());
+    let ok = khepera_frame(RIGHT, false, 0.0);
+    c.step(&ok).unwrap();
+    let before = c.state().clone();
+    let mut f = ok.clone();
+    f.proximity.pop();
+    assert_eq!(
+        c.step(&f),
+        Err(Error::Length {
+            field: "proximity",
+            expected: 8,
+            got: 7
+        })
+    );
+    let mut f = ok.clone();
+    f.light[3] = f64::NAN;
+    assert!(matches!(
+        c.step(&f),
+        Err(Error::NonFinite {
+            field: "light",
+            index: 3,
+            ..
+        })
+    ));
+    let mut f = ok.clone();
+    f.target_angle = f64::INFINITY;
+    assert!(matches!(
+        c.step(&f),
+        Err(Error::NonFinite {
+            field: "target_angle",
+            ..
+        })
+    ));
+    assert_eq!(&before, c.state());
+    let msg = Error::Length {
+        field: "proximity",
+        expected: 8,
+        got: 7,
+    }
+    .to_string();
+    assert!(
+        msg.contains("proximity") && msg.contains('8') && msg.contains('7'),
+        "{msg}"
+    );
+}
+
+#[test]
+fn bad_params_and_layouts_are_refused() {
+    use operant_core::{Error, Polarity};
+    let bad = Params {
+        m: 1.5,
+        ..Params::default()
+    };
+    assert!(matches!(
+        Controller::new(bad, SensorLayout::khepera(), Wheels::khepera()),
+        Err(Error::Param { name: "m", .. })
+    ));
+    let bad = Params {
+        sigma: f64::NAN,
+        ..Params::default()
+    };
+    assert!(bad.validate().is_err());
+    let layout = SensorLayout {
+        proximity: vec![Polarity::Range { max: 0.0 }],
+        light: vec![],
+    };
+    assert!(matches!(
+        Controller::new(Params::default(), layout, Wheels::khepera()),
+        Err(Error::Layout(_))
+    ));
+    let empty = SensorLayout {
+        proximity: vec![],
+        light: vec![],
+    };
+    assert!(Controller::new(Params::default(), empty, Wheels::khepera()).is_err());
+}
+
+#[test]
+fn same_inputs_give_bit_identical_runs() {
+    let run = || {
+        let mut c = khepera(Params::default());
+        let mut g = Xorshift(7);
+        (0..3000)
+            .map(|t| c.step(&g.khepera_frame(t)).unwrap())
+            .collect::<Vec<_>>()
+    };
+    let (a, b) = (run(), run());
+    assert!(
+        a.iter()
+            .zip(&b)
+            .all(|(x, y)| x.omega.to_bits() == y.omega.to_bits()
+                && x.fear.to_bits() == y.fear.to_bits()
+                && x.winner == y.winner)
+    );
+}

@@ -1,0 +1,45 @@
+#!/usr/bin/env bash
+# Every test of the project, from a fresh clone: installs what the tests need,
+# then runs the Rust suite (unit, integration, property, doc tests) and the
+# Python suite under tests/ (against independent peers) when it has tests.
+set -euo pipefail
+cd "$(dirname "$0")/.."
+
+log() { printf '\n== %s\n' "$*"; }
+
+if ! command -v cargo >/dev/null 2>&1; then
+  echo "cargo is not on PATH: install a Rust toolchain (rustup) first" >&2
+  exit 1
+fi
+
+# Debian packages some tests need (none yet): listed here, installed with apt.
+DEBS=()
+if [ ${#DEBS[@]} -gt 0 ]; then
+  missing=()
+  for p in "${DEBS[@]}"; do dpkg -s "$p" >/dev/null 2>&1 || missing+=("$p"); done
+  if [ ${#missing[@]} -gt 0 ]; then
+    log "apt-get install ${missing[*]}"
+    apt-get update -qq && DEBIAN_FRONTEND=noninteractive apt-get install -y -qq "${missing[@]}"
+  fi
+fi
+
+log "cargo fmt --check"
+cargo fmt --all -- --check
+
+log "cargo clippy --all-targets"
+cargo clippy --workspace --all-targets --quiet -- -D warnings
+
+log "cargo test --workspace"
+cargo test --workspace --quiet
+
+# Python tests against independent peers (fmpy, eclipse-zenoh, pymavlink,
+# python-can, cantools): a venv under the repo with the pinned packages.
+if ls tests/python/test_*.py >/dev/null 2>&1; then
+  log "python venv (.venv) with tests/requirements.txt"
+  [ -x .venv/bin/python ] || python3 -m venv .venv
+  .venv/bin/python -m pip install --quiet --disable-pip-version-check -r tests/requirements.txt
+  log "pytest tests/python"
+  .venv/bin/python -m pytest -q tests/python
+fi
+
+log "all tests passed"
