@@ -1,0 +1,34 @@
+//! Print a Fig 11 learning curve:
+//! `cargo run --release -p operant-sim --example curve [khepera|pioneer] [trials] [params.toml]`.
+use operant_sim::{Body, Scenario, learning_curve};
+fn main() {
+    let robot = std::env::args().nth(1).unwrap_or_else(|| "khepera".into());
+    let trials = std::env::args()
+        .nth(2)
+        .and_then(|s| s.parse().ok())
+        .unwrap_or(5);
+    let params: operant_core::Params = std::env::args()
+        .nth(3)
+        .map(|s| toml::from_str(&s).expect("params TOML"))
+        .unwrap_or_default();
+    let (body, sc) = match robot.as_str() {
+        "pioneer" => (Body::pioneer(), Scenario::builtin("pioneer_lab").unwrap()),
+        _ => (
+            Body::khepera(),
+            Scenario::builtin("khepera_cluttered").unwrap(),
+        ),
+    };
+    let cfg = learning_curve::Config {
+        trials,
+        ..Default::default()
+    };
+    let t = std::time::Instant::now();
+    let c = learning_curve::run(&params, &body, &sc, &cfg);
+    let line: Vec<String> = c
+        .points
+        .iter()
+        .map(|p| format!("{}:{}/{}", p.training_collisions, p.median, p.max))
+        .collect();
+    println!("{}", line.join(" "));
+    eprintln!("{:?}", t.elapsed());
+}

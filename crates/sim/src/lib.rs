@@ -1,0 +1,30 @@
+//! # operant-sim
+//!
+//! A fast, deterministic 2D arena for the operant controller: walls, circles
+//! and convex polygons as obstacles, point lights, and robot bodies as data
+//! (`bodies/*.toml`: Khepera II, Pioneer 1). The same seed gives the same run,
+//! bit for bit. `learning_curve` reproduces the paper's Fig 11 protocol.
+#![forbid(unsafe_code)]
+#![warn(missing_docs)]
+
+pub mod body;
+pub mod geometry;
+pub mod learning_curve;
+pub mod rng;
+pub mod scenario;
+pub mod world;
+
+pub use body::Body;
+pub use scenario::Scenario;
+pub use world::World;
+
+/// Why a body or scenario file was refused.
+#[derive(Debug, thiserror::Error)]
+pub enum Error {
+    /// Not valid TOML for this schema.
+    #[error("parse error: {0}")]
+    Parse(String),
+    /// Valid TOML, impossible values.
+    #[error("{0}")]
+    Invalid(String),
+}
