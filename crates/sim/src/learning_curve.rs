@@ -125,18 +125,14 @@ pub fn trial(
         if frame.collision {
             // A collision event (its onset) is one training collision; a robot
             // still in contact (no new onset) is freed the same way, uncounted.
-            if !ctl.diagnostics().collision_ucs {
-                world.free();
-                collided = false;
-                node = (node + 1) % nodes;
-                on_node = 0;
-                continue;
-            }
-            collisions += 1;
             world.free();
             collided = false;
             node = (node + 1) % nodes;
             on_node = 0;
+            if !ctl.diagnostics().collision_ucs {
+                continue;
+            }
+            collisions += 1;
             if collisions % cfg.eval_every == 0 {
                 out.push(evaluate(
                     &ctl,
