@@ -113,7 +113,8 @@ pub struct Params {
     /// P, learning rate of CS-to-drive weights (eq 5).
     pub p: f64,
     /// M, learning rate of polyvalent-cell-to-map weights (eqs 7, 11); at most 1
-    /// so that the weights stay in [-1, 0] and [0, 1].
+    /// so that the weights stay in [-1, 0] and [0, 1]. Sweep: 0.2 (0.5 learns
+    /// as fast but the worst trial relapses more often; 0.1 is slower).
     pub m: f64,
     /// Reward UCS: a rise of summed normalised light input above this in one step.
     pub reward_threshold: f64,
@@ -133,7 +134,8 @@ pub struct Params {
     pub ucs_onset_only: bool,
     /// When eqs 7 and 11 learn.
     pub map_learning: MapLearning,
-    /// Which node eqs 7 and 11 credit.
+    /// Which node eqs 7 and 11 credit. Default G (desired), as printed: under the
+    /// Fig 11 protocol the turned-on node is both desired and executed (sweep).
     pub credit: Credit,
     /// Run the gated-dipole hunger cycle (section 4.3). Off: hunger is always
     /// on, the simplification of section 4.2.
@@ -153,14 +155,14 @@ impl Default for Params {
             t_y: 0.02,
             l: 0.999,
             p: 0.2,
-            m: 0.5,
+            m: 0.2,
             reward_threshold: 0.02,
             target_gain: 1.0,
             stm_trace: 0.8,
             trace_freeze_on_collision: true,
             ucs_onset_only: true,
             map_learning: MapLearning::UcsOnly,
-            credit: Credit::Both,
+            credit: Credit::Desired,
             hunger_cycle: false,
             hunger: HungerParams::default(),
         }

@@ -1,6 +1,6 @@
-//! Print a Fig 11 learning curve:
+//! Print a Fig 11 learning curve with coverage and Fig 12 selectivity:
 //! `cargo run --release -p operant-sim --example curve [khepera|pioneer] [trials] [params.toml]`.
-use operant_sim::{Body, Scenario, learning_curve};
+use operant_sim::{Body, Scenario, fig12, learning_curve};
 fn main() {
     let robot = std::env::args().nth(1).unwrap_or_else(|| "khepera".into());
     let trials = std::env::args()
@@ -20,15 +20,26 @@ fn main() {
     };
     let cfg = learning_curve::Config {
         trials,
+        forced: std::env::var("UNFORCED").is_err(),
         ..Default::default()
     };
     let t = std::time::Instant::now();
-    let c = learning_curve::run(&params, &body, &sc, &cfg);
+    let (c, tr) = learning_curve::run(&params, &body, &sc, &cfg);
     let line: Vec<String> = c
         .points
         .iter()
-        .map(|p| format!("{}:{}/{}", p.training_collisions, p.median, p.max))
+        .map(|p| format!("{}:{}/{}/c{}", p.training_collisions, p.median, p.max, p.cells))
         .collect();
     println!("{}", line.join(" "));
+    let h = body.used_headings();
+    let sel: Vec<String> = tr
+        .iter()
+        .map(|t| format!("{:.2}", fig12::selectivity(t.controller.state(), &h)))
+        .collect();
+    let all = tr
+        .iter()
+        .filter(|t| fig12::every_side_cs_selective(t.controller.state(), &h))
+        .count();
+    println!("selectivity {} all-side {all}/{}", sel.join(" "), tr.len());
     eprintln!("{:?}", t.elapsed());
 }

@@ -151,6 +151,14 @@ impl Body {
         Ok(())
     }
 
+    /// Headings (degrees, left positive) of the proximity sensors the controller uses.
+    pub fn used_headings(&self) -> Vec<f64> {
+        self.used_proximity
+            .iter()
+            .map(|&i| self.proximity[i].heading_deg)
+            .collect()
+    }
+
     /// The controller's view of this body: CS polarities and wheel geometry.
     pub fn layout(&self) -> (operant_core::SensorLayout, operant_core::Wheels) {
         use operant_core::Polarity;

@@ -1,14 +1,20 @@
 //! Fig 11: collisions in 500 steps against training collisions.
 //!
-//! From zero weights, training turns on each angular-map node in turn (the
-//! desired node, through the target angle) until a collision event or a time
-//! limit, frees the robot (back off, turn in place) and moves to the next node. Every
-//! `eval_every` training collisions, a copy of the controller with learning
-//! off runs `eval_steps` steps from a new random start with no target, and the
-//! steps spent in collision are counted.
+//! From zero weights, training turns on each angular-map node in turn until a
+//! collision event or a time limit, frees the robot (back off, turn in place)
+//! and moves to the next node. "Turning on" a node means the robot executes
+//! that node's angular velocity (eq 10) while the network, told that node is
+//! the desired one, learns: eq 7 then credits G, the desired node, exactly as
+//! printed, and G is the node that collided. (Making it only the desired node
+//! and letting the map steer makes the exploration depend on what was learned,
+//! and the curve falls and then climbs again: see `forced` and the sweep.)
+//! Every `eval_every` training collisions, a copy of the controller with
+//! learning off runs `eval_steps` steps from a new random start with no
+//! target, and the steps spent in collision are counted, with the area covered.
 
 use crate::{Body, Scenario, World};
-use operant_core::{Controller, Params, SensorFrame};
+use crate::training::{Driver, Explorer, diagonal_steps};
+use operant_core::{Controller, Params};
 use serde::Serialize;
 
 /// How to run the protocol.
@@ -27,6 +33,9 @@ pub struct Config {
     pub node_time_limit: usize,
     /// First seed.
     pub seed: u64,
+    /// Training executes the turned-on node (true, the default), or only makes
+    /// it the desired node and lets the map steer (false).
+    pub forced: bool,
 }
 
 impl Default for Config {
@@ -38,8 +47,19 @@ impl Default for Config {
             eval_steps: 500,
             node_time_limit: 0,
             seed: 1,
+            forced: true,
         }
     }
+}
+
+/// One evaluation run.
+#[derive(Debug, Clone, Copy, Serialize, PartialEq)]
+pub struct Eval {
+    /// Steps spent in collision.
+    pub collision_steps: usize,
+    /// Distinct cells, one robot diameter square, the robot's centre visited:
+    /// a robot that avoids by spinning in place scores 1 or 2.
+    pub cells: usize,
 }
 
 /// One point of the curve over all trials.
@@ -53,6 +73,10 @@ pub struct Point {
     pub min: usize,
     /// Worst trial.
     pub max: usize,
+    /// Median cells visited (see `Eval::cells`).
+    pub cells: f64,
+    /// Trials that reached this point.
+    pub n: usize,
 }
 
 /// The curve and each trial's raw counts.
@@ -64,77 +88,73 @@ pub struct Curve {
     pub config: Config,
     /// Median, min and max per evaluation point.
     pub points: Vec<Point>,
-    /// trials[t][k]: collision steps of trial t at evaluation k.
-    pub trials: Vec<Vec<usize>>,
+    /// trials[t][k]: trial t's evaluation k.
+    pub trials: Vec<Vec<Eval>>,
 }
 
-/// Steps in collision during an evaluation run (learning off, no target).
+/// One trial's evaluations and its trained controller.
+#[derive(Debug, Clone)]
+pub struct Trial {
+    /// Evaluation before training and after every `eval_every` collisions.
+    pub evals: Vec<Eval>,
+    /// The controller at the end of training.
+    pub controller: Controller,
+    /// Training stopped at the step guard before `max_collisions`.
+    pub stalled: bool,
+}
+
+/// Run `ctl` with learning off for `steps` steps from a random start (no target).
 pub fn evaluate(
     ctl: &Controller,
     body: &Body,
     scenario: &Scenario,
     steps: usize,
     seed: u64,
-) -> usize {
+) -> Eval {
     let mut c = ctl.clone();
     c.set_learning(false);
     let mut world = World::new(body.clone(), scenario, seed);
-    let mut frame = SensorFrame::default();
-    let mut collided = false;
-    let mut count = 0;
+    let mut driver = Driver::default();
+    let mut collision_steps = 0;
+    let cell = 2.0 * body.radius;
+    let mut cells = Vec::with_capacity(steps);
     for _ in 0..steps {
-        world.sense(&mut frame);
-        frame.collision = collided || world.at_minimum_range(&frame);
-        frame.target_angle = 0.0;
-        let cmd = c.step(&frame).expect("simulated frames are valid");
-        collided = world.drive(cmd.wheel_left, cmd.wheel_right);
-        count += collided as usize;
+        let (_, collided) = driver.step(&mut c, &mut world, 0.0);
+        collision_steps += collided as usize;
+        cells.push((
+            (world.pose.x / cell).floor() as i64,
+            (world.pose.y / cell).floor() as i64,
+        ));
     }
-    count
+    cells.sort_unstable();
+    cells.dedup();
+    Eval {
+        collision_steps,
+        cells: cells.len(),
+    }
 }
 
-/// One trial: the collision counts at each evaluation point.
-pub fn trial(
-    params: &Params,
-    body: &Body,
-    scenario: &Scenario,
-    cfg: &Config,
-    seed: u64,
-) -> Vec<usize> {
+/// One trial of the Fig 11 protocol from zero weights.
+pub fn trial(params: &Params, body: &Body, scenario: &Scenario, cfg: &Config, seed: u64) -> Trial {
     let (layout, wheels) = body.layout();
     let mut ctl = Controller::new(params.clone(), layout, wheels).expect("valid params");
     let mut world = World::new(body.clone(), scenario, seed);
-    let nodes = params.nodes;
-    let mut frame = SensorFrame::default();
-    let (mut collided, mut node, mut on_node, mut collisions) = (false, 0usize, 0usize, 0usize);
     let eval_seed = |k: usize| seed.wrapping_mul(1_000_003).wrapping_add(k as u64);
-    let mut out = vec![evaluate(&ctl, body, scenario, cfg.eval_steps, eval_seed(0))];
+    let mut evals = vec![evaluate(&ctl, body, scenario, cfg.eval_steps, eval_seed(0))];
     let time_limit = match cfg.node_time_limit {
-        0 => {
-            (scenario.width.hypot(scenario.height) / (body.cruise_speed * body.dt)).ceil() as usize
-        }
+        0 => diagonal_steps(body, scenario),
         n => n,
     };
-    let mut guard = 0usize;
-    while collisions < cfg.max_collisions && guard < 2_000_000 {
-        guard += 1;
-        world.sense(&mut frame);
-        frame.collision = collided || world.at_minimum_range(&frame);
-        frame.target_angle = ctl.target_angle_for_node(node);
-        let cmd = ctl.step(&frame).expect("simulated frames are valid");
-        if frame.collision {
-            // A collision event (its onset) is one training collision; a robot
-            // still in contact (no new onset) is freed the same way, uncounted.
-            world.free();
-            collided = false;
-            node = (node + 1) % nodes;
-            on_node = 0;
-            if !ctl.diagnostics().collision_ucs {
-                continue;
-            }
+    let mut explorer = Explorer::new(time_limit, cfg.forced);
+    let mut collisions = 0usize;
+    for _ in 0..STEP_GUARD {
+        if collisions >= cfg.max_collisions {
+            break;
+        }
+        if explorer.step(&mut ctl, &mut world).collision_event {
             collisions += 1;
             if collisions % cfg.eval_every == 0 {
-                out.push(evaluate(
+                evals.push(evaluate(
                     &ctl,
                     body,
                     scenario,
@@ -142,46 +162,67 @@ pub fn trial(
                     eval_seed(collisions),
                 ));
             }
-            continue;
-        }
-        collided = world.drive(cmd.wheel_left, cmd.wheel_right);
-        on_node += 1;
-        if on_node >= time_limit {
-            node = (node + 1) % nodes;
-            on_node = 0;
         }
     }
-    out
+    Trial {
+        evals,
+        controller: ctl,
+        stalled: collisions < cfg.max_collisions,
+    }
 }
 
-/// All trials and their median, min and max curve.
-pub fn run(params: &Params, body: &Body, scenario: &Scenario, cfg: &Config) -> Curve {
-    let trials: Vec<Vec<usize>> = (0..cfg.trials)
-        .map(|t| trial(params, body, scenario, cfg, cfg.seed + t as u64))
-        .collect();
-    let len = trials.iter().map(Vec::len).min().unwrap_or(0);
-    let points = (0..len)
+/// Training steps after which a trial gives up waiting for collisions.
+pub const STEP_GUARD: usize = 2_000_000;
+
+/// Median of a sorted, non-empty slice.
+pub fn median(v: &[f64]) -> f64 {
+    let n = v.len();
+    if n % 2 == 1 {
+        v[n / 2]
+    } else {
+        0.5 * (v[n / 2 - 1] + v[n / 2])
+    }
+}
+
+/// The median, min and max curve over trials (each point over the trials
+/// that reached it).
+pub fn summarise(trials: &[Vec<Eval>], eval_every: usize) -> Vec<Point> {
+    let len = trials.iter().map(Vec::len).max().unwrap_or(0);
+    (0..len)
         .map(|k| {
-            let mut v: Vec<usize> = trials.iter().map(|t| t[k]).collect();
-            v.sort_unstable();
-            let n = v.len();
-            let median = if n % 2 == 1 {
-                v[n / 2] as f64
-            } else {
-                0.5 * (v[n / 2 - 1] + v[n / 2]) as f64
-            };
+            let at: Vec<Eval> = trials.iter().filter_map(|t| t.get(k).copied()).collect();
+            let mut c: Vec<f64> = at.iter().map(|e| e.collision_steps as f64).collect();
+            let mut cells: Vec<f64> = at.iter().map(|e| e.cells as f64).collect();
+            c.sort_by(f64::total_cmp);
+            cells.sort_by(f64::total_cmp);
             Point {
-                training_collisions: k * cfg.eval_every,
-                median,
-                min: v[0],
-                max: v[n - 1],
+                training_collisions: k * eval_every,
+                median: median(&c),
+                min: c[0] as usize,
+                max: c[c.len() - 1] as usize,
+                cells: median(&cells),
+                n: at.len(),
             }
         })
+        .collect()
+}
+
+/// All trials, their curve, and the trained controllers.
+pub fn run(
+    params: &Params,
+    body: &Body,
+    scenario: &Scenario,
+    cfg: &Config,
+) -> (Curve, Vec<Trial>) {
+    let trials: Vec<Trial> = (0..cfg.trials)
+        .map(|t| trial(params, body, scenario, cfg, cfg.seed + t as u64))
         .collect();
-    Curve {
+    let evals: Vec<Vec<Eval>> = trials.iter().map(|t| t.evals.clone()).collect();
+    let curve = Curve {
         robot: body.name.clone(),
         config: cfg.clone(),
-        points,
-        trials,
-    }
+        points: summarise(&evals, cfg.eval_every),
+        trials: evals,
+    };
+    (curve, trials)
 }

@@ -7,11 +7,17 @@
 #![forbid(unsafe_code)]
 #![warn(missing_docs)]
 
+pub mod approach;
 pub mod body;
+pub mod fig12;
 pub mod geometry;
+pub mod hunger;
 pub mod learning_curve;
+pub mod multi_drive;
 pub mod rng;
 pub mod scenario;
+pub mod target;
+pub mod training;
 pub mod world;
 
 pub use body::Body;

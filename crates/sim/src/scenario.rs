@@ -70,6 +70,30 @@ pub struct Scenario {
     pub lights: Vec<LightSpec>,
 }
 
+/// The scenarios shipped under `scenarios/`, compiled in.
+const BUILTIN: [(&str, &str); 5] = [
+    (
+        "khepera_cluttered",
+        include_str!("../../../scenarios/khepera_cluttered.toml"),
+    ),
+    (
+        "pioneer_lab",
+        include_str!("../../../scenarios/pioneer_lab.toml"),
+    ),
+    (
+        "khepera_lights",
+        include_str!("../../../scenarios/khepera_lights.toml"),
+    ),
+    (
+        "khepera_light",
+        include_str!("../../../scenarios/khepera_light.toml"),
+    ),
+    (
+        "khepera_moving_light",
+        include_str!("../../../scenarios/khepera_moving_light.toml"),
+    ),
+];
+
 impl Scenario {
     /// Parse a scenario file.
     pub fn from_toml(s: &str) -> Result<Self, crate::Error> {
@@ -92,13 +116,15 @@ impl Scenario {
 
     /// A built-in scenario by name (the files under `scenarios/`).
     pub fn builtin(name: &str) -> Option<Self> {
-        let text = match name {
-            "khepera_cluttered" => include_str!("../../../scenarios/khepera_cluttered.toml"),
-            "pioneer_lab" => include_str!("../../../scenarios/pioneer_lab.toml"),
-            "khepera_lights" => include_str!("../../../scenarios/khepera_lights.toml"),
-            _ => return None,
-        };
-        Some(Self::from_toml(text).expect("built-in scenario"))
+        BUILTIN
+            .iter()
+            .find(|(n, _)| *n == name)
+            .map(|(_, text)| Self::from_toml(text).expect("built-in scenario"))
+    }
+
+    /// Names of the scenarios shipped under `scenarios/`.
+    pub fn builtin_names() -> impl Iterator<Item = &'static str> {
+        BUILTIN.iter().map(|(n, _)| *n)
     }
 
     /// Walls and polygon edges as segments, circles as circles.

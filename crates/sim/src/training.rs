@@ -1,0 +1,117 @@
+//! The training protocol of section 5, shared by every experiment: each
+//! angular-map node is turned on in turn until a collision event or a time
+//! limit; after a collision the robot gets free (back off, turn in place).
+
+use crate::{Body, Scenario, World};
+use operant_core::{Controller, MotorCommand, SensorFrame};
+
+/// Steps to cross the arena's diagonal at cruise speed: the default time limit
+/// per node, so that an outer node circling in free space still hands over.
+pub fn diagonal_steps(body: &Body, scenario: &Scenario) -> usize {
+    (scenario.width.hypot(scenario.height) / (body.cruise_speed * body.dt)).ceil() as usize
+}
+
+/// What one protocol step did.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Outcome {
+    /// A collision event: the UCS of eq 2 fired (its onset).
+    pub collision_event: bool,
+    /// The frame carried a collision (onset or still in contact).
+    pub in_collision: bool,
+    /// The light reward UCS fired.
+    pub reward: bool,
+    /// The controller's command.
+    pub cmd: MotorCommand,
+}
+
+/// The node-by-node explorer.
+#[derive(Debug, Clone)]
+pub struct Explorer {
+    /// The node turned on now.
+    pub node: usize,
+    on_node: usize,
+    time_limit: usize,
+    forced: bool,
+    collided: bool,
+    frame: SensorFrame,
+}
+
+impl Explorer {
+    /// Start at node 0. `forced`: the robot executes the turned-on node's
+    /// angular velocity (eq 10); otherwise the node is only the desired one.
+    pub fn new(time_limit: usize, forced: bool) -> Self {
+        Self {
+            node: 0,
+            on_node: 0,
+            time_limit: time_limit.max(1),
+            forced,
+            collided: false,
+            frame: SensorFrame::default(),
+        }
+    }
+
+    fn next_node(&mut self, nodes: usize) {
+        self.node = (self.node + 1) % nodes;
+        self.on_node = 0;
+    }
+
+    /// One step: sense, let the controller learn, then free the robot after a
+    /// collision or drive the node for one period.
+    pub fn step(&mut self, ctl: &mut Controller, world: &mut World) -> Outcome {
+        let nodes = ctl.params().nodes;
+        world.sense(&mut self.frame);
+        self.frame.collision = self.collided || world.at_minimum_range(&self.frame);
+        self.frame.target_angle = ctl.target_angle_for_node(self.node);
+        let cmd = ctl.step(&self.frame).expect("simulated frames are valid");
+        let d = *ctl.diagnostics();
+        let in_collision = self.frame.collision;
+        if in_collision {
+            world.free();
+            self.collided = false;
+            self.next_node(nodes);
+        } else {
+            let (l, r) = if self.forced {
+                let w = ctl.geometry().eq10_angular_velocity(self.node);
+                ctl.wheels().decompose(ctl.wheels().cruise_speed, w)
+            } else {
+                (cmd.wheel_left, cmd.wheel_right)
+            };
+            self.collided = world.drive(l, r);
+            self.on_node += 1;
+            if self.on_node >= self.time_limit {
+                self.next_node(nodes);
+            }
+        }
+        Outcome {
+            collision_event: d.collision_ucs,
+            in_collision,
+            reward: d.reward,
+            cmd,
+        }
+    }
+}
+
+/// Drive with the controller's own commands (no training protocol).
+#[derive(Debug, Clone, Default)]
+pub struct Driver {
+    collided: bool,
+    frame: SensorFrame,
+}
+
+impl Driver {
+    /// One step toward `target_angle` (0: wander). Returns the command and
+    /// whether the robot is in collision after the move.
+    pub fn step(
+        &mut self,
+        ctl: &mut Controller,
+        world: &mut World,
+        target_angle: f64,
+    ) -> (MotorCommand, bool) {
+        world.sense(&mut self.frame);
+        self.frame.collision = self.collided || world.at_minimum_range(&self.frame);
+        self.frame.target_angle = target_angle;
+        let cmd = ctl.step(&self.frame).expect("simulated frames are valid");
+        self.collided = world.drive(cmd.wheel_left, cmd.wheel_right);
+        (cmd, self.collided)
+    }
+}
