@@ -4,7 +4,7 @@
 use crate::equations::{self as eq, GaussianKernel, MapGeometry};
 use crate::{
     Credit, Error, MapLearning, MotorCommand, Params, SNAPSHOT_FORMAT, STATE_VERSION, SensorFrame,
-    SensorLayout, Snapshot, State, Wheels,
+    SensorLayout, Snapshot, State, TraceRole, Wheels,
 };
 
 /// The drive that won the sensory-drive heterarchy (section 4.2).
@@ -55,7 +55,9 @@ pub struct Controller {
     // Scratch, sized once: no allocation in `step`.
     input: Vec<f64>,
     x: Vec<f64>,
+    xl: Vec<f64>,
     x2: Vec<f64>,
+    x2l: Vec<f64>,
     gx: Vec<f64>,
     gx_key: Option<u64>,
     xm: Vec<f64>,
@@ -130,7 +132,9 @@ impl Controller {
             last: Diagnostics::default(),
             input: vec![0.0; cs],
             x: vec![0.0; cs],
+            xl: vec![0.0; cs],
             x2: vec![0.0; cs],
+            x2l: vec![0.0; cs],
             gx: vec![0.0; n],
             gx_key: None,
             xm: vec![0.0; n],
@@ -198,10 +202,10 @@ impl Controller {
         &self.last
     }
 
-    /// The STM activities x1 (after the trace) the last step used: proximity CSs
-    /// first, then light CSs.
+    /// The STM activities x1 (after the trace) the last step learned from:
+    /// proximity CSs first, then light CSs.
     pub fn stm(&self) -> &[f64] {
-        &self.x
+        &self.xl
     }
 
     /// The target angle that makes node `k` the desired node: how the training
@@ -262,7 +266,8 @@ impl Controller {
         eq::eq1_stm(&self.input[..np], p.a, &mut self.x[..np]);
         eq::eq1_stm(&self.input[np..], p.a, &mut self.x[np..]);
 
-        // The STM trace of x1 (d = 0: eq 1 exactly).
+        // The STM trace of x1 (d = 0: eq 1 exactly). `xl` is what learning
+        // sees; `x` is what the drives and the map act on.
         let d = p.stm_trace;
         let trace = st.trace.as_mut_slice();
         if d > 0.0 {
@@ -271,9 +276,13 @@ impl Controller {
                     *t = d * *t + (1.0 - d) * x;
                 }
             }
-            self.x.copy_from_slice(trace);
+            self.xl.copy_from_slice(trace);
+            if p.trace_role == TraceRole::All {
+                self.x.copy_from_slice(trace);
+            }
         } else {
             trace.copy_from_slice(&self.x);
+            self.xl.copy_from_slice(&self.x);
         }
 
         // The two UCSs: a collision (onset), a rise in light.
@@ -331,6 +340,7 @@ impl Controller {
         match &zm {
             Some(zm) => {
                 eq::eq3_polyvalent(&self.x, 1.0, &mut self.x2);
+                eq::eq3_polyvalent(&self.xl, 1.0, &mut self.x2l);
                 eq::eq9_map(&self.gx, &self.x2, zm.as_slice(), &mut self.xm);
             }
             None => self.xm.copy_from_slice(&self.gx),
@@ -342,10 +352,16 @@ impl Controller {
         // Learning: eq 5 for each drive, eq 7 or 11 for the winner's population.
         let mut map_learned = false;
         if self.learning {
-            eq::eq5_drive_learning(st.z_fear.as_mut_slice(), &self.x, p.l, p.p, eq::eq4_f(fear));
+            eq::eq5_drive_learning(
+                st.z_fear.as_mut_slice(),
+                &self.xl,
+                p.l,
+                p.p,
+                eq::eq4_f(fear),
+            );
             eq::eq5_drive_learning(
                 st.z_pleasure.as_mut_slice(),
-                &self.x,
+                &self.xl,
                 p.l,
                 p.p,
                 eq::eq4_f(pleasure),
@@ -372,10 +388,10 @@ impl Controller {
                     }
                     match drive {
                         Drive::Fear => {
-                            eq::eq7_inhibitory(zm.as_mut_slice(), &self.x2, &self.target, p.m)
+                            eq::eq7_inhibitory(zm.as_mut_slice(), &self.x2l, &self.target, p.m)
                         }
                         Drive::Pleasure => {
-                            eq::eq11_excitatory(zm.as_mut_slice(), &self.x2, &self.target, p.m)
+                            eq::eq11_excitatory(zm.as_mut_slice(), &self.x2l, &self.target, p.m)
                         }
                     }
                     map_learned = true;

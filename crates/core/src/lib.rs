@@ -43,5 +43,5 @@ pub use dipole::{GatedDipole, HungerCycle};
 pub use error::Error;
 pub use frame::{MotorCommand, SensorFrame};
 pub use layout::{Polarity, SensorLayout, Wheels};
-pub use params::{Credit, HungerParams, MapLearning, Params};
+pub use params::{Credit, HungerParams, MapLearning, Params, TraceRole};
 pub use state::{SNAPSHOT_FORMAT, STATE_VERSION, Snapshot, State};

@@ -32,6 +32,19 @@ pub enum Credit {
     Both,
 }
 
+/// Where the STM trace of x1 is used (with `stm_trace` > 0).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum TraceRole {
+    /// Everywhere: drives (eq 2), polyvalent cells and the map (eqs 3, 9) and
+    /// learning (eqs 5, 7, 11), as the prototype did.
+    All,
+    /// Learning only (an eligibility trace): eqs 5, 7 and 11 see the trace,
+    /// while the drives and the map act on the present x1. A drive then stops
+    /// firing as soon as the obstacle is out of view.
+    Learning,
+}
+
 /// The gated-dipole hunger cycle of section 4.3 (Figs 7-9).
 ///
 /// Food dipole (nonlinear, transmitter depleted by S^2): tonic input
@@ -126,6 +139,8 @@ pub struct Params {
     /// network uses x~(t) = d x~(t-1) + (1-d) x1(t), so that the pattern just
     /// before a collision is what the UCS meets.
     pub stm_trace: f64,
+    /// Where the trace is used.
+    pub trace_role: TraceRole,
     /// With `stm_trace` > 0: hold the trace while in collision, so the UCS meets
     /// the pattern of the step before contact.
     pub trace_freeze_on_collision: bool,
@@ -159,6 +174,7 @@ impl Default for Params {
             reward_threshold: 0.02,
             target_gain: 1.0,
             stm_trace: 0.8,
+            trace_role: TraceRole::All,
             trace_freeze_on_collision: true,
             ucs_onset_only: true,
             map_learning: MapLearning::UcsOnly,

@@ -28,7 +28,12 @@ fn main() {
     let line: Vec<String> = c
         .points
         .iter()
-        .map(|p| format!("{}:{}/{}/c{}", p.training_collisions, p.median, p.max, p.cells))
+        .map(|p| {
+            format!(
+                "{}:{}/{}/c{}",
+                p.training_collisions, p.median, p.max, p.cells
+            )
+        })
         .collect();
     println!("{}", line.join(" "));
     let h = body.used_headings();

@@ -35,6 +35,11 @@ pub enum RangeModel {
         min_mm: f64,
         /// Maximum range, mm (nothing in range).
         max_mm: f64,
+        /// Range at and beyond which the CS is silent (the polarity's maximum),
+        /// mm; the sensor's `max_mm` when absent. A 5 m sonar otherwise makes
+        /// every wall in a room a CS, and the fear drive never rests.
+        #[serde(default)]
+        cs_max_mm: Option<f64>,
         /// Full cone width, degrees.
         beam_deg: f64,
         /// Standard deviation of additive noise, mm.
@@ -120,6 +125,16 @@ impl Body {
         {
             return bad("radius, wheel_base, dt and max_wheel_speed must be positive".into());
         }
+        if let RangeModel::Sonar {
+            min_mm,
+            max_mm,
+            cs_max_mm,
+            ..
+        } = &self.range
+            && !(min_mm < max_mm && cs_max_mm.is_none_or(|c| c > *min_mm))
+        {
+            return bad("sonar needs min_mm < max_mm and cs_max_mm > min_mm".into());
+        }
         if let Some(i) = self
             .used_proximity
             .iter()
@@ -167,7 +182,11 @@ impl Body {
                 let full = table.iter().map(|r| r[1]).fold(0.0, f64::max);
                 Polarity::Proximity { full_scale: full }
             }
-            RangeModel::Sonar { max_mm, .. } => Polarity::Range { max: *max_mm },
+            RangeModel::Sonar {
+                max_mm, cs_max_mm, ..
+            } => Polarity::Range {
+                max: cs_max_mm.unwrap_or(*max_mm),
+            },
         };
         let light = self.light.map(|l| Polarity::Range { max: l.dark });
         let layout = operant_core::SensorLayout {

@@ -51,7 +51,9 @@ pub struct Meal {
 /// After a fast, offer food for `offered` time units from t = 100 and measure
 /// the first meal and the fullness after it.
 pub fn meal(p: &HungerParams, offered: usize) -> Meal {
-    let tr = trace(p, 100 + offered + 2000, |t| (100..100 + offered).contains(&t));
+    let tr = trace(p, 100 + offered + 2000, |t| {
+        (100..100 + offered).contains(&t)
+    });
     let start = tr.iter().position(|s| s.eating > 0.0).unwrap_or(tr.len());
     let eaten = tr[start..].iter().take_while(|s| s.eating > 0.0).count();
     let after = &tr[start + eaten..];

@@ -12,8 +12,8 @@
 //! learning off runs `eval_steps` steps from a new random start with no
 //! target, and the steps spent in collision are counted, with the area covered.
 
-use crate::{Body, Scenario, World};
 use crate::training::{Driver, Explorer, diagonal_steps};
+use crate::{Body, Scenario, World};
 use operant_core::{Controller, Params};
 use serde::Serialize;
 
@@ -153,7 +153,7 @@ pub fn trial(params: &Params, body: &Body, scenario: &Scenario, cfg: &Config, se
         }
         if explorer.step(&mut ctl, &mut world).collision_event {
             collisions += 1;
-            if collisions % cfg.eval_every == 0 {
+            if collisions.is_multiple_of(cfg.eval_every) {
                 evals.push(evaluate(
                     &ctl,
                     body,
@@ -208,15 +208,10 @@ pub fn summarise(trials: &[Vec<Eval>], eval_every: usize) -> Vec<Point> {
 }
 
 /// All trials, their curve, and the trained controllers.
-pub fn run(
-    params: &Params,
-    body: &Body,
-    scenario: &Scenario,
-    cfg: &Config,
-) -> (Curve, Vec<Trial>) {
-    let trials: Vec<Trial> = (0..cfg.trials)
-        .map(|t| trial(params, body, scenario, cfg, cfg.seed + t as u64))
-        .collect();
+pub fn run(params: &Params, body: &Body, scenario: &Scenario, cfg: &Config) -> (Curve, Vec<Trial>) {
+    let trials = crate::par::map(cfg.trials, |t| {
+        trial(params, body, scenario, cfg, cfg.seed + t as u64)
+    });
     let evals: Vec<Vec<Eval>> = trials.iter().map(|t| t.evals.clone()).collect();
     let curve = Curve {
         robot: body.name.clone(),

@@ -9,11 +9,13 @@
 
 pub mod approach;
 pub mod body;
+pub mod braitenberg;
 pub mod fig12;
 pub mod geometry;
 pub mod hunger;
 pub mod learning_curve;
 pub mod multi_drive;
+pub mod par;
 pub mod rng;
 pub mod scenario;
 pub mod target;

@@ -1,0 +1,157 @@
+//! Fig 11: collision steps per 500 against training collisions.
+
+use super::{Ctx, Robot};
+use crate::plot::{Band, Figure, Series};
+use crate::report::{Claim, Plot, Report, csv};
+use operant_sim::learning_curve::{self, Config, Point};
+
+/// The first evaluation point whose median is at most `bar`, if any.
+pub fn first_at_most(points: &[Point], bar: f64) -> Option<usize> {
+    points
+        .iter()
+        .find(|p| p.median <= bar && p.training_collisions > 0)
+        .map(|p| p.training_collisions)
+}
+
+/// Run the Fig 11 protocol for one robot.
+pub fn run(ctx: &Ctx, robot: Robot) -> Report {
+    let (body, scenario) = robot.setup();
+    let cfg = Config {
+        trials: ctx.trials,
+        seed: ctx.seed,
+        ..Config::default()
+    };
+    let (curve, trials) = learning_curve::run(&ctx.params, &body, &scenario, &cfg);
+    let pts = &curve.points;
+    let untrained = pts.first().map_or(0.0, |p| p.median);
+    let last = pts.last().cloned();
+    let by = first_at_most(pts, 10.0);
+    let mut claims = vec![Claim::bar(
+        "untrained median collision steps per 500",
+        "close to 500 (stuck against the first obstacle)",
+        format!("{untrained}"),
+        untrained >= 400.0,
+    )];
+    let limit = if robot == Robot::Khepera { 50 } else { 60 };
+    claims.push(Claim::bar(
+        "training collisions until the median is at most 10 per 500",
+        if robot == Robot::Khepera {
+            "about 50 (Fig 11)"
+        } else {
+            "about 60 (section 5)"
+        },
+        by.map_or("never".into(), |b| b.to_string()),
+        by.is_some_and(|b| b <= limit),
+    ));
+    if robot == Robot::Khepera {
+        let max80 = pts
+            .iter()
+            .find(|p| p.training_collisions == 80)
+            .map(|p| p.max);
+        claims.push(Claim::bar(
+            "worst trial at 80 training collisions, steps per 500",
+            "virtually no collisions",
+            max80.map_or("not reached".into(), |m| m.to_string()),
+            max80.is_some_and(|m| m <= 25),
+        ));
+    }
+    let cells0 = pts.first().map_or(0.0, |p| p.cells);
+    let reference: Vec<operant_sim::learning_curve::Eval> = (0..cfg.trials as u64)
+        .map(|t| operant_sim::braitenberg::evaluate(&body, &scenario, cfg.eval_steps, cfg.seed + t))
+        .collect();
+    let ref_cells = super::median(&reference.iter().map(|e| e.cells as f64).collect::<Vec<_>>());
+    let ref_coll = super::median(
+        &reference
+            .iter()
+            .map(|e| e.collision_steps as f64)
+            .collect::<Vec<_>>(),
+    );
+    claims.push(Claim::info(
+        "area covered in 500 steps after training (median cells of one body diameter)",
+        "the trained robot wanders the arena (Fig 13)",
+        format!(
+            "{} (untrained {cells0}; a hand-wired Braitenberg avoider {ref_cells} cells with {ref_coll} collision steps); turning in place covers 1-2",
+            last.as_ref().map_or(0.0, |p| p.cells)
+        ),
+    ));
+    let stalled = trials.iter().filter(|t| t.stalled).count();
+    if stalled > 0 {
+        claims.push(Claim::bar(
+            "trials that reached max_collisions",
+            "all",
+            format!("{} of {}", trials.len() - stalled, trials.len()),
+            false,
+        ));
+    }
+    let series = vec![Series {
+        label: "median over trials".into(),
+        points: pts
+            .iter()
+            .map(|p| (p.training_collisions as f64, p.median))
+            .collect(),
+        color: 0,
+    }];
+    let bands = vec![Band {
+        label: "min to max".into(),
+        points: pts
+            .iter()
+            .map(|p| (p.training_collisions as f64, p.min as f64, p.max as f64))
+            .collect(),
+        color: 0,
+    }];
+    let name = format!("learning_curve_{}", robot.name());
+    let rows = pts.iter().map(|p| {
+        vec![
+            p.training_collisions.to_string(),
+            p.median.to_string(),
+            p.min.to_string(),
+            p.max.to_string(),
+            p.cells.to_string(),
+            p.n.to_string(),
+        ]
+    });
+    Report {
+        title: format!("Learning curve, {} (Fig 11)", body.name),
+        json: serde_json::json!({
+            "experiment": "learning-curve",
+            "robot": robot.name(),
+            "body": body.name,
+            "scenario": scenario.name,
+            "config": curve.config,
+            "params": ctx.params,
+            "points": curve.points,
+            "trials": curve.trials,
+        }),
+        csv: vec![(
+            format!("{name}.csv"),
+            csv(
+                &[
+                    "training_collisions",
+                    "median",
+                    "min",
+                    "max",
+                    "cells",
+                    "trials",
+                ],
+                rows,
+            ),
+        )],
+        plots: vec![Plot {
+            stem: name.clone(),
+            figure: Figure::Lines {
+                title: format!("Fig 11: {} in {}", body.name, scenario.name),
+                x_label: "training collisions".into(),
+                y_label: format!("collision steps per {}", cfg.eval_steps),
+                series,
+                bands,
+                hlines: vec![(10.0, "10 per 500".into())],
+            },
+            caption: format!(
+                "Collision steps in {} evaluation steps (learning off, new start) against training collisions, {} trials: median line, min-max band.",
+                cfg.eval_steps, cfg.trials
+            ),
+        }],
+        claims,
+        name,
+    }
+}

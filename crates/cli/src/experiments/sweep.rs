@@ -1,0 +1,220 @@
+//! The parameter sweep behind the default Params, and an ablation of every
+//! departure from the printed equations, on the Khepera Fig 11 protocol.
+
+use super::learning_curve::first_at_most;
+use super::{Ctx, Robot};
+use crate::plot::{Figure, Series};
+use crate::report::{Claim, Plot, Report, csv};
+use operant_core::{Credit, MapLearning, Params, TraceRole};
+use operant_sim::{fig12, learning_curve, par};
+use serde::Serialize;
+
+/// One variant: a name, its Params and whether training forces the node.
+pub struct Variant {
+    /// Short name, e.g. `a=0.5` or `stm_trace=0`.
+    pub name: String,
+    /// Parameters.
+    pub params: Params,
+    /// Training executes the turned-on node.
+    pub forced: bool,
+}
+
+/// The variants: the default, a one-at-a-time sweep of A, T_y and M, and each option ablated.
+pub fn variants(base: &Params) -> Vec<Variant> {
+    let v = |name: &str, f: &dyn Fn(&mut Params)| {
+        let mut p = base.clone();
+        f(&mut p);
+        Variant {
+            name: name.into(),
+            params: p,
+            forced: true,
+        }
+    };
+    let mut out = vec![v("default", &|_| {})];
+    for a in [0.0, 0.25, 0.5, 2.0, 4.0] {
+        out.push(v(&format!("a={a}"), &|p| p.a = a));
+    }
+    for t in [0.005, 0.05, 0.2] {
+        out.push(v(&format!("t_y={t}"), &|p| p.t_y = t));
+    }
+    for m in [0.1, 0.5] {
+        out.push(v(&format!("m={m}"), &|p| p.m = m));
+    }
+    out.push(v("stm_trace=0 (eq 1 exactly)", &|p| p.stm_trace = 0.0));
+    out.push(v("stm_trace=0.9", &|p| p.stm_trace = 0.9));
+    out.push(v("trace_role=learning", &|p| {
+        p.trace_role = TraceRole::Learning
+    }));
+    out.push(v("trace_freeze_on_collision=false", &|p| {
+        p.trace_freeze_on_collision = false
+    }));
+    out.push(v("ucs_onset_only=false", &|p| p.ucs_onset_only = false));
+    out.push(v("map_learning=drive_firing (as printed)", &|p| {
+        p.map_learning = MapLearning::DriveFiring
+    }));
+    out.push(v("credit=executed", &|p| p.credit = Credit::Executed));
+    out.push(v("credit=both", &|p| p.credit = Credit::Both));
+    out.push(v("nodes=11 (the paper's N)", &|p| p.nodes = 11));
+    out.push(v("sigma=5", &|p| p.sigma = 5.0));
+    out.push(v("w_m=3", &|p| p.w_m = 3.0));
+    let mut unforced = v("training steers by the map (not forced)", &|_| {});
+    unforced.forced = false;
+    out.push(unforced);
+    let mut literal = v("Params::literal() (the printed equations)", &|_| {});
+    literal.params = Params::literal();
+    out.push(literal);
+    out
+}
+
+/// One row of `sweep.csv`.
+#[derive(Debug, Clone, Serialize)]
+pub struct Row {
+    /// Variant name.
+    pub variant: String,
+    /// Median collision steps per 500 before training.
+    pub untrained: f64,
+    /// First training-collision count with median <= 10 (None: never).
+    pub median_le_10_by: Option<usize>,
+    /// Median at 50 training collisions.
+    pub median_at_50: f64,
+    /// Worst trial at 80.
+    pub max_at_80: usize,
+    /// Median cells covered at 80.
+    pub cells_at_80: f64,
+    /// Mean Fig 12 selectivity over trials.
+    pub selectivity: f64,
+    /// Trials with every side CS selective.
+    pub all_side: usize,
+    /// Trials.
+    pub trials: usize,
+}
+
+/// Run every variant.
+pub fn run(ctx: &Ctx) -> Report {
+    let (body, scenario) = Robot::Khepera.setup();
+    let headings = body.used_headings();
+    let vars = variants(&ctx.params);
+    let results = par::map(vars.len(), |k| {
+        let var = &vars[k];
+        let cfg = learning_curve::Config {
+            trials: ctx.trials,
+            seed: ctx.seed,
+            forced: var.forced,
+            ..Default::default()
+        };
+        let (curve, trials) = learning_curve::run(&var.params, &body, &scenario, &cfg);
+        let at = |c: usize| curve.points.iter().find(|p| p.training_collisions == c);
+        let sel: Vec<f64> = trials
+            .iter()
+            .map(|t| fig12::selectivity(t.controller.state(), &headings))
+            .collect();
+        let row = Row {
+            variant: var.name.clone(),
+            untrained: curve.points.first().map_or(0.0, |p| p.median),
+            median_le_10_by: first_at_most(&curve.points, 10.0),
+            median_at_50: at(50).map_or(f64::NAN, |p| p.median),
+            max_at_80: at(80).map_or(usize::MAX, |p| p.max),
+            cells_at_80: at(80).map_or(f64::NAN, |p| p.cells),
+            selectivity: sel.iter().sum::<f64>() / sel.len().max(1) as f64,
+            all_side: trials
+                .iter()
+                .filter(|t| fig12::every_side_cs_selective(t.controller.state(), &headings))
+                .count(),
+            trials: trials.len(),
+        };
+        (row, curve)
+    });
+    let rows: Vec<Row> = results.iter().map(|r| r.0.clone()).collect();
+    let default = &rows[0];
+    let beats = rows[1..]
+        .iter()
+        .filter(|r| {
+            r.median_le_10_by.unwrap_or(usize::MAX) < default.median_le_10_by.unwrap_or(usize::MAX)
+                && r.max_at_80 <= default.max_at_80
+        })
+        .map(|r| r.variant.clone())
+        .collect::<Vec<_>>();
+    let claims = vec![Claim::info(
+        "variants that learn faster than the default with no worse a worst trial",
+        "the paper publishes no parameter values",
+        if beats.is_empty() {
+            "none".into()
+        } else {
+            beats.join("; ")
+        },
+    )];
+    let shown = [
+        "default",
+        "stm_trace=0 (eq 1 exactly)",
+        "map_learning=drive_firing (as printed)",
+        "training steers by the map (not forced)",
+        "Params::literal() (the printed equations)",
+    ];
+    let series = results
+        .iter()
+        .filter(|(r, _)| shown.contains(&r.variant.as_str()))
+        .enumerate()
+        .map(|(k, (r, c))| Series {
+            label: r.variant.clone(),
+            points: c
+                .points
+                .iter()
+                .map(|p| (p.training_collisions as f64, p.median))
+                .collect(),
+            color: k,
+        })
+        .collect();
+    let opt = |v: Option<usize>| v.map_or(String::new(), |x| x.to_string());
+    let table = rows.iter().map(|r| {
+        vec![
+            format!("\"{}\"", r.variant),
+            r.untrained.to_string(),
+            opt(r.median_le_10_by),
+            r.median_at_50.to_string(),
+            r.max_at_80.to_string(),
+            r.cells_at_80.to_string(),
+            r.selectivity.to_string(),
+            r.all_side.to_string(),
+            r.trials.to_string(),
+        ]
+    });
+    Report {
+        name: "sweep".into(),
+        title: "Parameter sweep and ablations (Khepera, Fig 11 protocol)".into(),
+        json: serde_json::json!({
+            "experiment": "sweep",
+            "base_params": ctx.params,
+            "rows": rows,
+        }),
+        csv: vec![(
+            "sweep.csv".into(),
+            csv(
+                &[
+                    "variant",
+                    "untrained",
+                    "median_le_10_by",
+                    "median_at_50",
+                    "max_at_80",
+                    "cells_at_80",
+                    "selectivity",
+                    "all_side",
+                    "trials",
+                ],
+                table,
+            ),
+        )],
+        plots: vec![Plot {
+            stem: "sweep".into(),
+            figure: Figure::Lines {
+                title: "Ablations: median learning curves".into(),
+                x_label: "training collisions".into(),
+                y_label: "median collision steps per 500".into(),
+                series,
+                bands: vec![],
+                hlines: vec![],
+            },
+            caption: "The default against the printed equations and each departure removed; every row is in sweep.csv.".into(),
+        }],
+        claims,
+    }
+}
