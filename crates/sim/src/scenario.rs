@@ -71,7 +71,7 @@ pub struct Scenario {
 }
 
 /// The scenarios shipped under `scenarios/`, compiled in.
-const BUILTIN: [(&str, &str); 5] = [
+const BUILTIN: [(&str, &str); 6] = [
     (
         "khepera_cluttered",
         include_str!("../../../scenarios/khepera_cluttered.toml"),
@@ -91,6 +91,10 @@ const BUILTIN: [(&str, &str); 5] = [
     (
         "khepera_moving_light",
         include_str!("../../../scenarios/khepera_moving_light.toml"),
+    ),
+    (
+        "khepera_enki_bench",
+        include_str!("../../../scenarios/khepera_enki_bench.toml"),
     ),
 ];
 

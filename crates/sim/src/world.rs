@@ -36,6 +36,20 @@ pub struct World {
     /// Simulated time, s.
     pub time: f64,
     rng: Rng,
+    /// Obstacles within sensing reach of the robot this step (indices), so
+    /// that each ray tests a handful of shapes, not the whole arena.
+    near_segments: Vec<usize>,
+    near_circles: Vec<usize>,
+    /// Robot centre to the farthest point a range sensor can see, m.
+    reach: f64,
+    /// Where the near lists were gathered.
+    gathered_at: V2,
+    /// cos and sin of the outer rays' offsets from a sensor's axis (half the beam).
+    beam: (f64, f64),
+    /// Each proximity and light sensor's axis in the body frame (unit vectors),
+    /// read from the body's poses at construction.
+    prox_axes: Vec<V2>,
+    light_axes: Vec<V2>,
 }
 
 impl World {
@@ -43,6 +57,25 @@ impl World {
     pub fn new(body: Body, scenario: &Scenario, seed: u64) -> Self {
         let (segments, circles) = scenario.shapes();
         let light_pos = scenario.lights.iter().map(|l| V2::new(l.x, l.y)).collect();
+        let (range_m, beam_deg) = match &body.range {
+            RangeModel::Ir {
+                table, beam_deg, ..
+            } => (table.last().map_or(0.0, |r| r[0]) / 1000.0, *beam_deg),
+            RangeModel::Sonar {
+                max_mm, beam_deg, ..
+            } => (max_mm / 1000.0, *beam_deg),
+        };
+        let offset = body
+            .proximity
+            .iter()
+            .map(|p| p.x.hypot(p.y))
+            .fold(body.radius, f64::max);
+        let half = 0.5 * beam_deg.to_radians();
+        let (near_segments, near_circles) = (
+            Vec::with_capacity(segments.len()),
+            Vec::with_capacity(circles.len()),
+        );
+        let (prox_axes, light_axes) = (axes(&body.proximity), axes(&body.light_sensors));
         let mut w = Self {
             body,
             segments,
@@ -55,6 +88,13 @@ impl World {
             odometry: Pose2::default(),
             time: 0.0,
             rng: Rng::new(seed),
+            near_segments,
+            near_circles,
+            reach: offset + range_m,
+            gathered_at: V2::new(f64::NAN, f64::NAN),
+            beam: (half.cos(), half.sin()),
+            prox_axes,
+            light_axes,
         };
         w.random_start();
         w
@@ -111,6 +151,28 @@ impl World {
         s.min(c)
     }
 
+    /// `clearance` at p, from the near lists when every obstacle that could
+    /// touch the body at p is in them (p within reach of where they were gathered).
+    fn clearance_for_move(&self, p: V2) -> f64 {
+        let g = self.gathered_at;
+        let moved = (p.x - g.x).hypot(p.y - g.y);
+        if !(moved + self.body.radius <= self.reach) {
+            return self.clearance(p);
+        }
+        let s = self
+            .near_segments
+            .iter()
+            .map(|&i| self.segments[i].distance(p))
+            .fold(f64::INFINITY, f64::min);
+        let c = self
+            .near_circles
+            .iter()
+            .map(|&i| self.circles[i].distance(p))
+            .fold(f64::INFINITY, f64::min);
+        // Nothing gathered within reach: the true clearance exceeds the body radius.
+        s.min(c).min(self.reach)
+    }
+
     /// Distance along a ray to the nearest surface.
     pub fn ray(&self, o: V2, d: V2) -> f64 {
         let s = self
@@ -126,35 +188,85 @@ impl World {
         s.min(c)
     }
 
-    fn sensor_origin(&self, p: &crate::body::Pose) -> (V2, f64) {
-        let (s, c) = self.pose.theta.sin_cos();
+    /// A sensor's origin and axis in the world, given the pose's (sin, cos).
+    #[inline]
+    fn sensor_frame(&self, p: &crate::body::Pose, axis: V2, (s, c): (f64, f64)) -> (V2, V2) {
         let o = V2::new(
             self.pose.x + c * p.x - s * p.y,
             self.pose.y + s * p.x + c * p.y,
         );
-        (o, self.pose.theta + p.heading_deg.to_radians())
+        (o, V2::new(c * axis.x - s * axis.y, s * axis.x + c * axis.y))
     }
 
-    /// Distance seen by proximity sensor `i` over its cone (three rays), m.
-    pub fn range(&self, i: usize) -> f64 {
-        let p = &self.body.proximity[i];
-        let beam = match &self.body.range {
-            RangeModel::Ir { beam_deg, .. } | RangeModel::Sonar { beam_deg, .. } => {
-                beam_deg.to_radians()
+    /// Collect the obstacles within sensing reach of the robot's centre.
+    fn gather_near(&mut self) {
+        let p = V2::new(self.pose.x, self.pose.y);
+        let reach = self.reach;
+        self.gathered_at = p;
+        self.near_segments.clear();
+        self.near_circles.clear();
+        for (i, s) in self.segments.iter().enumerate() {
+            if s.distance(p) <= reach {
+                self.near_segments.push(i);
             }
-        };
-        let (o, h) = self.sensor_origin(p);
-        [-0.5, 0.0, 0.5]
+        }
+        for (i, c) in self.circles.iter().enumerate() {
+            if c.distance(p) <= reach {
+                self.near_circles.push(i);
+            }
+        }
+    }
+
+    /// `ray` over the gathered obstacles only; beyond `reach` reads as nothing.
+    fn ray_near(&self, o: V2, d: V2) -> f64 {
+        let s = self
+            .near_segments
             .iter()
-            .map(|k| self.ray(o, V2::angle(h + k * beam)))
-            .fold(f64::INFINITY, f64::min)
+            .filter_map(|&i| self.segments[i].ray(o, d))
+            .fold(f64::INFINITY, f64::min);
+        let c = self
+            .near_circles
+            .iter()
+            .filter_map(|&i| self.circles[i].ray(o, d))
+            .fold(f64::INFINITY, f64::min);
+        s.min(c)
+    }
+
+    /// Distance seen by proximity sensor `i` over its cone (three rays: the
+    /// axis and the two edges), m.
+    pub fn range(&self, i: usize) -> f64 {
+        let sc = self.pose.theta.sin_cos();
+        let (o, axis) = self.sensor_frame(&self.body.proximity[i], self.prox_axes[i], sc);
+        let [a, l, r] = self.cone(axis);
+        self.ray(o, a).min(self.ray(o, l)).min(self.ray(o, r))
+    }
+
+    /// The three rays of a sensor's cone.
+    #[inline]
+    fn cone(&self, axis: V2) -> [V2; 3] {
+        let (c, s) = self.beam;
+        [
+            axis,
+            V2::new(axis.x * c - axis.y * s, axis.x * s + axis.y * c),
+            V2::new(axis.x * c + axis.y * s, -axis.x * s + axis.y * c),
+        ]
+    }
+
+    fn range_near(&self, i: usize, sc: (f64, f64)) -> f64 {
+        let (o, axis) = self.sensor_frame(&self.body.proximity[i], self.prox_axes[i], sc);
+        let [a, l, r] = self.cone(axis);
+        self.ray_near(o, a)
+            .min(self.ray_near(o, l))
+            .min(self.ray_near(o, r))
     }
 
     /// Fill `frame` with the used sensors' readings; `collision` is left to the caller.
     pub fn sense(&mut self, frame: &mut SensorFrame) {
         frame.proximity.resize(self.body.used_proximity.len(), 0.0);
+        self.gather_near();
+        let sc = self.pose.theta.sin_cos();
         for k in 0..self.body.used_proximity.len() {
-            let d_mm = self.range(self.body.used_proximity[k]) * 1000.0;
+            let d_mm = self.range_near(self.body.used_proximity[k], sc) * 1000.0;
             let reading = match &self.body.range {
                 RangeModel::Ir { table, noise, .. } => {
                     let r = ir_reading(table, d_mm);
@@ -177,14 +289,15 @@ impl World {
         frame.light.resize(self.body.used_light.len(), 0.0);
         if let Some(model) = self.body.light {
             for k in 0..self.body.used_light.len() {
-                let p = self.body.light_sensors[self.body.used_light[k]];
-                let (o, h) = self.sensor_origin(&p);
+                let i = self.body.used_light[k];
+                let (o, axis) =
+                    self.sensor_frame(&self.body.light_sensors[i], self.light_axes[i], sc);
                 let mut s = 0.0;
                 for (l, pos) in self.lights.iter().zip(&self.light_pos) {
                     let (dx, dy) = (pos.x - o.x, pos.y - o.y);
                     let d = (dx * dx + dy * dy).sqrt();
                     let lobe = if d > 0.0 {
-                        ((dx * h.cos() + dy * h.sin()) / d).max(0.0)
+                        ((dx * axis.x + dy * axis.y) / d).max(0.0)
                     } else {
                         1.0
                     };
@@ -222,7 +335,7 @@ impl World {
         self.move_lights();
         let p = V2::new(next.x, next.y);
         let moved = (next.x - self.pose.x).abs() + (next.y - self.pose.y).abs() > 0.0;
-        if moved && self.clearance(p) < self.body.radius {
+        if moved && self.clearance_for_move(p) < self.body.radius {
             self.pose.theta = next.theta; // turning in place is still possible
             true
         } else {
@@ -307,4 +420,12 @@ pub fn ir_reading(table: &[[f64; 2]], d_mm: f64) -> f64 {
         }
     }
     0.0
+}
+
+/// Unit axes of sensor poses in the body frame.
+fn axes(poses: &[crate::body::Pose]) -> Vec<V2> {
+    poses
+        .iter()
+        .map(|p| V2::angle(p.heading_deg.to_radians()))
+        .collect()
 }

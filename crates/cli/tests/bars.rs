@@ -1,0 +1,165 @@
+//! The bars, asserted on the experiments' own JSON at fixed seeds
+//! (the paper's Figs 9, 11, 12, 15 and sections 4.2 and 5).
+
+use operant::experiments::{self, Ctx, Robot};
+use operant_core::Params;
+use serde_json::Value;
+
+fn ctx(trials: usize, robots: Vec<Robot>) -> Ctx {
+    Ctx {
+        params: Params::default(),
+        seed: 1,
+        trials,
+        robots,
+        progress: Box::new(|_| {}),
+    }
+}
+
+fn one(name: &str, c: &Ctx) -> Value {
+    let mut r = experiments::run(name, c).expect("known experiment");
+    assert_eq!(r.len(), 1);
+    r.remove(0).json
+}
+
+fn f(v: &Value) -> f64 {
+    v.as_f64().expect("a number")
+}
+
+/// Training collisions at which the median first falls to `bar` or below.
+fn first_at_most(points: &[Value], bar: f64) -> Option<u64> {
+    points
+        .iter()
+        .find(|p| f(&p["median"]) <= bar && p["training_collisions"].as_u64() > Some(0))
+        .and_then(|p| p["training_collisions"].as_u64())
+}
+
+#[test]
+fn fig11_khepera_untrained_collides_then_learns_by_50_and_stays_by_80() {
+    let v = one("learning-curve", &ctx(5, vec![Robot::Khepera]));
+    let pts = v["points"].as_array().unwrap();
+    assert!(f(&pts[0]["median"]) >= 400.0, "untrained: {}", pts[0]);
+    let by = first_at_most(pts, 10.0);
+    assert!(
+        by.is_some_and(|b| b <= 50),
+        "median <= 10 first at {by:?}: {pts:?}"
+    );
+    let at80 = pts
+        .iter()
+        .find(|p| p["training_collisions"] == 80)
+        .expect("80 training collisions reached");
+    assert!(at80["max"].as_u64().unwrap() <= 25, "worst at 80: {at80}");
+    for p in pts {
+        for k in ["training_collisions", "median", "min", "max"] {
+            assert!(p.get(k).is_some(), "point lacks {k}: {p}");
+        }
+    }
+}
+
+#[test]
+fn fig11_pioneer_learns_by_60() {
+    let v = one("learning-curve", &ctx(5, vec![Robot::Pioneer]));
+    let pts = v["points"].as_array().unwrap();
+    assert!(f(&pts[0]["median"]) >= 400.0, "untrained: {}", pts[0]);
+    let by = first_at_most(pts, 10.0);
+    assert!(
+        by.is_some_and(|b| b <= 60),
+        "median <= 10 first at {by:?}: {pts:?}"
+    );
+}
+
+/// Fig 12: each side CS inhibits the turns toward its own side more than the
+/// turns away from it (left CSs: counter-clockwise nodes, above the centre).
+#[test]
+fn fig12_sign_pattern_in_the_mean_khepera_weights() {
+    let v = one("weights", &ctx(5, vec![Robot::Khepera]));
+    let zm = v["mean_zm_fear"].as_array().unwrap();
+    let headings: Vec<f64> = v["headings_deg"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(f)
+        .collect();
+    let n = v["nodes"].as_u64().unwrap() as usize;
+    let c = (n as f64 - 1.0) / 2.0;
+    for (i, &h) in headings.iter().enumerate() {
+        if h == 0.0 {
+            continue;
+        }
+        let row: Vec<f64> = zm[i].as_array().unwrap().iter().map(f).collect();
+        let ccw: f64 = (0..n).filter(|&j| j as f64 > c).map(|j| -row[j]).sum();
+        let cw: f64 = (0..n).filter(|&j| (j as f64) < c).map(|j| -row[j]).sum();
+        let (toward, away) = if h > 0.0 { (ccw, cw) } else { (cw, ccw) };
+        assert!(
+            toward > away,
+            "CS at {h} deg inhibits turns toward its side {toward:.3}, away {away:.3}"
+        );
+    }
+    // Learned inhibition is real inhibition: every weight in [-1, 0], some well below 0.
+    let all: Vec<f64> = zm
+        .iter()
+        .flat_map(|r| r.as_array().unwrap().iter().map(f))
+        .collect();
+    assert!(all.iter().all(|&z| (-1.0..=0.0).contains(&z)));
+    assert!(all.iter().any(|&z| z < -0.2), "{all:?}");
+}
+
+#[test]
+fn approach_reaches_a_static_light_from_18_of_20_starts() {
+    let v = one("approach", &ctx(3, vec![]));
+    let reached = f(&v["median_reached"]);
+    let untrained = f(&v["median_reached_untrained"]);
+    assert!(reached >= 18.0, "reached {reached} of 20: {v}");
+    assert!(untrained < reached, "untrained reached {untrained}");
+    let d = f(&v["median_follow_distance"]);
+    let d0 = f(&v["median_follow_distance_untrained"]);
+    assert!(d < d0, "following: trained {d} vs untrained {d0}");
+}
+
+#[test]
+fn multi_drive_collisions_fall_and_light_reaching_rises_in_one_run() {
+    let v = one("multi-drive", &ctx(5, vec![]));
+    let col: Vec<f64> = v["median_collision_steps"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(f)
+        .collect();
+    let near: Vec<f64> = v["median_near_light_steps"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(f)
+        .collect();
+    assert!(col[0] >= 400.0, "untrained {col:?}");
+    assert!(col.last().unwrap() * 10.0 <= col[0], "collisions {col:?}");
+    assert!(near.last().unwrap() > &near[0], "near light {near:?}");
+}
+
+#[test]
+fn fig9_fullness_strictly_increases_with_meal_size() {
+    let v = one("hunger", &ctx(1, vec![]));
+    let meals = v["meals"].as_array().unwrap();
+    let mut distinct: Vec<(u64, u64)> = Vec::new();
+    for m in meals {
+        let e = (
+            m["eaten"].as_u64().unwrap(),
+            m["fullness"].as_u64().unwrap(),
+        );
+        if distinct.last().is_none_or(|d| d.0 != e.0) {
+            distinct.push(e);
+        }
+    }
+    assert!(distinct.len() >= 3, "{distinct:?}");
+    assert!(distinct.windows(2).all(|w| w[0].1 < w[1].1), "{distinct:?}");
+    assert!(v["trace"].as_array().unwrap().len() >= 1200);
+}
+
+#[test]
+fn target_reaching_trained_beats_untrained() {
+    let v = one("target", &ctx(3, vec![]));
+    assert!(
+        f(&v["median_reached"]) > f(&v["median_reached_untrained"]),
+        "{}",
+        v["trials"]
+    );
+}

@@ -1,0 +1,61 @@
+//! `sim_step`: one robot-step of the simulator (all sensors read, wheels
+//! driven, collisions checked) with a Braitenberg controller, as the Enki
+//! harness in `benches/enki` does it. Baseline in the same run: the
+//! differential-drive integration alone.
+
+use criterion::{Criterion, Throughput, criterion_group, criterion_main};
+use operant_core::SensorFrame;
+use operant_sim::world::{Pose2, integrate};
+use operant_sim::{Body, Scenario, World, braitenberg};
+use std::hint::black_box;
+
+fn robot_steps(c: &mut Criterion, name: &str, scenario: &str, all_sensors: bool) {
+    let mut body = Body::khepera();
+    if all_sensors {
+        body.used_proximity = (0..body.proximity.len()).collect();
+        body.used_light = (0..body.light_sensors.len()).collect();
+    }
+    let sc = Scenario::builtin(scenario).expect("shipped scenario");
+    let (layout, _) = body.layout();
+    let headings = body.used_headings();
+    let mut world = World::new(body.clone(), &sc, 1);
+    let mut frame = SensorFrame::default();
+    let mut p = Vec::with_capacity(headings.len());
+    let mut g = c.benchmark_group("sim_step");
+    g.throughput(Throughput::Elements(1));
+    g.bench_function(name, |b| {
+        b.iter(|| {
+            world.sense(&mut frame);
+            braitenberg::normalised(&frame, &layout, &mut p);
+            let (l, r) = braitenberg::wheels(&p, &headings, body.cruise_speed);
+            if world.drive(l, r) {
+                world.free();
+            }
+            black_box(&frame);
+        })
+    });
+    g.finish();
+}
+
+fn benches(c: &mut Criterion) {
+    robot_steps(c, "khepera_cluttered", "khepera_cluttered", false);
+    robot_steps(
+        c,
+        "khepera_enki_setup_all_16_sensors",
+        "khepera_enki_bench",
+        true,
+    );
+    let mut g = c.benchmark_group("sim_step");
+    g.throughput(Throughput::Elements(1));
+    let mut pose = Pose2::default();
+    g.bench_function("baseline_integrate_only", |b| {
+        b.iter(|| {
+            pose = integrate(black_box(pose), 0.04, 0.05, 0.053, 0.1);
+            black_box(pose)
+        })
+    });
+    g.finish();
+}
+
+criterion_group!(sim, benches);
+criterion_main!(sim);
