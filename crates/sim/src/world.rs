@@ -156,7 +156,8 @@ impl World {
     fn clearance_for_move(&self, p: V2) -> f64 {
         let g = self.gathered_at;
         let moved = (p.x - g.x).hypot(p.y - g.y);
-        if !(moved + self.body.radius <= self.reach) {
+        // NaN (nothing gathered yet) falls through to the full scan too.
+        if moved.is_nan() || moved + self.body.radius > self.reach {
             return self.clearance(p);
         }
         let s = self
