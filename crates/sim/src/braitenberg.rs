@@ -43,6 +43,16 @@ pub fn evaluate(
     steps: usize,
     seed: u64,
 ) -> crate::learning_curve::Eval {
+    run(body, scenario, steps, seed).0
+}
+
+/// `evaluate` and the path it drove.
+pub fn run(
+    body: &crate::Body,
+    scenario: &crate::Scenario,
+    steps: usize,
+    seed: u64,
+) -> (crate::learning_curve::Eval, Vec<[f64; 2]>) {
     let (layout, _) = body.layout();
     let headings = body.used_headings();
     let mut world = crate::World::new(body.clone(), scenario, seed);
@@ -50,11 +60,14 @@ pub fn evaluate(
     let mut p = Vec::with_capacity(headings.len());
     let cell = 2.0 * body.radius;
     let (mut collision_steps, mut cells) = (0, Vec::with_capacity(steps));
+    let mut path = Vec::with_capacity(steps + 1);
+    path.push([world.pose.x, world.pose.y]);
     for _ in 0..steps {
         world.sense(&mut frame);
         normalised(&frame, &layout, &mut p);
         let (l, r) = wheels(&p, &headings, body.cruise_speed);
         collision_steps += world.drive(l, r) as usize;
+        path.push([world.pose.x, world.pose.y]);
         cells.push((
             (world.pose.x / cell).floor() as i64,
             (world.pose.y / cell).floor() as i64,
@@ -62,8 +75,11 @@ pub fn evaluate(
     }
     cells.sort_unstable();
     cells.dedup();
-    crate::learning_curve::Eval {
-        collision_steps,
-        cells: cells.len(),
-    }
+    (
+        crate::learning_curve::Eval {
+            collision_steps,
+            cells: cells.len(),
+        },
+        path,
+    )
 }

@@ -134,6 +134,27 @@ pub fn evaluate(
     }
 }
 
+/// The true path of an evaluation run (learning off, no target), as `evaluate` drives it.
+pub fn path(
+    ctl: &Controller,
+    body: &Body,
+    scenario: &Scenario,
+    steps: usize,
+    seed: u64,
+) -> Vec<[f64; 2]> {
+    let mut c = ctl.clone();
+    c.set_learning(false);
+    let mut world = World::new(body.clone(), scenario, seed);
+    let mut driver = Driver::default();
+    let mut out = Vec::with_capacity(steps + 1);
+    out.push([world.pose.x, world.pose.y]);
+    for _ in 0..steps {
+        driver.step(&mut c, &mut world, 0.0);
+        out.push([world.pose.x, world.pose.y]);
+    }
+    out
+}
+
 /// One trial of the Fig 11 protocol from zero weights.
 pub fn trial(params: &Params, body: &Body, scenario: &Scenario, cfg: &Config, seed: u64) -> Trial {
     let (layout, wheels) = body.layout();

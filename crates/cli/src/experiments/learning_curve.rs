@@ -1,7 +1,7 @@
 //! Fig 11: collision steps per 500 against training collisions.
 
 use super::{Ctx, Robot};
-use crate::plot::{Band, Figure, Series};
+use crate::plot::{Band, Figure, Path2, Series};
 use crate::report::{Claim, Plot, Report, csv};
 use operant_sim::learning_curve::{self, Config, Point};
 
@@ -100,6 +100,36 @@ pub fn run(ctx: &Ctx, robot: Robot) -> Report {
         color: 0,
     }];
     let name = format!("learning_curve_{}", robot.name());
+    // Fig 13: where the trained robot goes, beside the hand-wired avoider.
+    let mut paths: Vec<Path2> = (0..2u64)
+        .map(|s| Path2 {
+            label: format!("trained (trial 1), start {}", s + 1),
+            points: learning_curve::path(
+                &trials[0].controller,
+                &body,
+                &scenario,
+                1000,
+                cfg.seed * 31 + s,
+            )
+            .iter()
+            .map(|p| (p[0], p[1]))
+            .collect(),
+            color: s as usize,
+        })
+        .collect();
+    paths.push(Path2 {
+        label: "Braitenberg avoider".into(),
+        points: operant_sim::braitenberg::run(&body, &scenario, 1000, cfg.seed * 31)
+            .1
+            .iter()
+            .map(|p| (p[0], p[1]))
+            .collect(),
+        color: 5,
+    });
+    let marks = paths
+        .iter()
+        .filter_map(|p| p.points.first().map(|&(x, y)| (x, y, p.color)))
+        .collect();
     let rows = pts.iter().map(|p| {
         vec![
             p.training_collisions.to_string(),
@@ -150,6 +180,16 @@ pub fn run(ctx: &Ctx, robot: Robot) -> Report {
                 "Collision steps in {} evaluation steps (learning off, new start) against training collisions, {} trials: median line, min-max band.",
                 cfg.eval_steps, cfg.trials
             ),
+        },
+        Plot {
+            stem: format!("paths_{}", robot.name()),
+            figure: Figure::Arena {
+                title: format!("Fig 13: 1000 steps after training, {}", body.name),
+                scenario: scenario.clone(),
+                paths,
+                marks,
+            },
+            caption: "Paths of the trained robot (learning off) from two starts (crosses), and of a hand-wired Braitenberg avoider for comparison.".into(),
         }],
         claims,
         name,
