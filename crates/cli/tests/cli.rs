@@ -78,8 +78,8 @@ fn reproduce_writes_a_report_that_shows_every_figure() {
         assert!(!name.contains(".tmp"), "temporary file left: {name}");
     }
     assert_eq!(
-        pngs, 13,
-        "figures: Fig 11 x2, Fig 12 x2, drive x2, approach x2, multi-drive, hunger x2, target, sweep"
+        pngs, 15,
+        "figures: Fig 11, 13 and 12 x2, drive x2, approach x2, multi-drive, hunger x2, target, sweep"
     );
     assert!(out.join("sweep.csv").exists());
     for exp in [
