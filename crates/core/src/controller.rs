@@ -56,10 +56,10 @@ pub struct Controller {
     input: Vec<f64>,
     x: Vec<f64>,
     xl: Vec<f64>,
-    x2: Vec<f64>,
-    x2l: Vec<f64>,
     gx: Vec<f64>,
     gx_key: Option<u64>,
+    /// G, argmax of the cached gx.
+    g: usize,
     xm: Vec<f64>,
     target: Vec<f64>,
     target2: Vec<f64>,
@@ -133,10 +133,9 @@ impl Controller {
             input: vec![0.0; cs],
             x: vec![0.0; cs],
             xl: vec![0.0; cs],
-            x2: vec![0.0; cs],
-            x2l: vec![0.0; cs],
             gx: vec![0.0; n],
             gx_key: None,
+            g: 0,
             xm: vec![0.0; n],
             target: vec![0.0; n],
             target2: vec![0.0; n],
@@ -259,10 +258,8 @@ impl Controller {
         let st = &mut self.state;
 
         // Eq 1 per modality: proximity CSs compete among themselves, light CSs likewise.
-        let readings = frame.proximity.iter().chain(&frame.light);
-        for ((i, &(gain, offset)), &r) in self.input.iter_mut().zip(&self.affine).zip(readings) {
-            *i = (offset + gain * r).clamp(0.0, 1.0);
-        }
+        normalise(&frame.proximity, &self.affine[..np], &mut self.input[..np]);
+        normalise(&frame.light, &self.affine[np..], &mut self.input[np..]);
         eq::eq1_stm(&self.input[..np], p.a, &mut self.x[..np]);
         eq::eq1_stm(&self.input[np..], p.a, &mut self.x[np..]);
 
@@ -272,8 +269,10 @@ impl Controller {
         let trace = st.trace.as_mut_slice();
         if d > 0.0 {
             if !(p.trace_freeze_on_collision && frame.collision) {
-                for (t, &x) in trace.iter_mut().zip(&self.x) {
-                    *t = d * *t + (1.0 - d) * x;
+                let n = trace.len().min(self.x.len());
+                let (trace, x) = (&mut trace[..n], &self.x[..n]);
+                for i in 0..n {
+                    trace[i] = d * trace[i] + (1.0 - d) * x[i];
                 }
             }
             self.xl.copy_from_slice(trace);
@@ -328,8 +327,9 @@ impl Controller {
         if self.gx_key != Some(n_d.to_bits()) {
             self.kernel.map(n_d, &mut self.gx);
             self.gx_key = Some(n_d.to_bits());
+            self.g = eq::argmax(&self.gx);
         }
-        let g = eq::argmax(&self.gx);
+        let g = self.g;
 
         // Eqs 3 and 9: the winner's polyvalent cells add their learned Gaussian.
         let zm = match winner_drive {
@@ -338,11 +338,9 @@ impl Controller {
             None => None,
         };
         match &zm {
-            Some(zm) => {
-                eq::eq3_polyvalent(&self.x, 1.0, &mut self.x2);
-                eq::eq3_polyvalent(&self.xl, 1.0, &mut self.x2l);
-                eq::eq9_map(&self.gx, &self.x2, zm.as_slice(), &mut self.xm);
-            }
+            // Eq 3 with f(y) = 1 for the winner: x2 = x1, so x1 is used as is
+            // (the loser's x2 is 0 and its population adds nothing).
+            Some(zm) => eq::eq9_map(&self.gx, &self.x, zm.as_slice(), &mut self.xm),
             None => self.xm.copy_from_slice(&self.gx),
         }
         // Eq 10: the winning node's angular velocity.
@@ -388,10 +386,10 @@ impl Controller {
                     }
                     match drive {
                         Drive::Fear => {
-                            eq::eq7_inhibitory(zm.as_mut_slice(), &self.x2l, &self.target, p.m)
+                            eq::eq7_inhibitory(zm.as_mut_slice(), &self.xl, &self.target, p.m)
                         }
                         Drive::Pleasure => {
-                            eq::eq11_excitatory(zm.as_mut_slice(), &self.x2l, &self.target, p.m)
+                            eq::eq11_excitatory(zm.as_mut_slice(), &self.xl, &self.target, p.m)
                         }
                     }
                     map_learned = true;
@@ -425,5 +423,16 @@ impl Controller {
             pleasure,
             hunger,
         })
+    }
+}
+
+/// I = clamp(offset + gain * reading, 0, 1) for one modality's CSs.
+#[inline]
+fn normalise(readings: &[f64], affine: &[(f64, f64)], out: &mut [f64]) {
+    let n = out.len().min(readings.len()).min(affine.len());
+    let (readings, affine, out) = (&readings[..n], &affine[..n], &mut out[..n]);
+    for i in 0..n {
+        let (gain, offset) = affine[i];
+        out[i] = (offset + gain * readings[i]).clamp(0.0, 1.0);
     }
 }

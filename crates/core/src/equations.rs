@@ -14,8 +14,10 @@ pub fn eq1_stm(inputs: &[f64], a: f64, x: &mut [f64]) {
     let denom = a + inputs.iter().sum::<f64>();
     if denom > 0.0 {
         let inv = 1.0 / denom;
-        for (xi, &ii) in x.iter_mut().zip(inputs) {
-            *xi = ii * inv;
+        let n = x.len().min(inputs.len());
+        let (x, inputs) = (&mut x[..n], &inputs[..n]);
+        for i in 0..n {
+            x[i] = inputs[i] * inv;
         }
     } else {
         x.iter_mut().for_each(|xi| *xi = 0.0);
@@ -46,8 +48,10 @@ pub fn eq3_polyvalent(x1: &[f64], fy: f64, x2: &mut [f64]) {
 #[inline]
 pub fn eq5_drive_learning(z: &mut [f64], x: &[f64], l: f64, p: f64, fy: f64) {
     let g = p * fy;
-    for (zi, &xi) in z.iter_mut().zip(x) {
-        *zi = l * *zi + g * xi;
+    let n = z.len().min(x.len());
+    let (z, x) = (&mut z[..n], &x[..n]);
+    for i in 0..n {
+        z[i] = l * z[i] + g * x[i];
     }
 }
 
@@ -188,10 +192,27 @@ pub fn credit_profile(gx: &[f64], g: usize, out: &mut [f64]) {
 #[inline]
 pub fn eq9_map(gx: &[f64], x2: &[f64], zm: &[f64], xm: &mut [f64]) {
     let n = gx.len();
+    let xm = &mut xm[..n];
     xm.copy_from_slice(gx);
-    for (&x, col) in x2.iter().zip(zm.chunks_exact(n)) {
-        for (o, &z) in xm.iter_mut().zip(col) {
-            *o += x * z;
+    let cs = x2.len().min(zm.len() / n.max(1));
+    // Four CSs per pass over the map: a quarter of the loads and stores of xm.
+    let quads = cs / 4;
+    for q in 0..quads {
+        let i = 4 * q;
+        let x = &x2[i..i + 4];
+        let block = &zm[i * n..(i + 4) * n];
+        let (a, rest) = block.split_at(n);
+        let (b, rest) = rest.split_at(n);
+        let (c, d) = rest.split_at(n);
+        for j in 0..n {
+            xm[j] += (x[0] * a[j] + x[1] * b[j]) + (x[2] * c[j] + x[3] * d[j]);
+        }
+    }
+    for i in 4 * quads..cs {
+        let x = x2[i];
+        let col = &zm[i * n..(i + 1) * n];
+        for j in 0..n {
+            xm[j] += x * col[j];
         }
     }
 }
