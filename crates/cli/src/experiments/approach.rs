@@ -13,6 +13,18 @@ pub const BUDGET: usize = 3_000;
 /// Reached: the robot's centre within this of the light, m.
 pub const REACH: f64 = 0.05;
 
+/// Median over `trials` seeds of the static-light starts reached (of 20): the sweep's approach column.
+pub fn median_reached(params: &operant_core::Params, seed: u64, trials: usize) -> f64 {
+    let body = Body::khepera();
+    let still = builtin("khepera_light");
+    let r = par::map(trials, |t| {
+        let s = seed + t as u64;
+        let (ctl, _) = approach::train(params, &body, &still, TRAIN_STEPS, s);
+        approach::reach(&ctl, &body, &still, 20, BUDGET, REACH, s * 100).reached as f64
+    });
+    median(&r)
+}
+
 /// Run approach training and its tests over `ctx.trials` seeds.
 pub fn run(ctx: &Ctx) -> Report {
     let body = Body::khepera();

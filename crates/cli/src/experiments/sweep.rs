@@ -17,6 +17,9 @@ pub struct Variant {
     pub params: Params,
     /// Training executes the turned-on node.
     pub forced: bool,
+    /// Also run the approach test (the rows that change eq 1, where light
+    /// CSs are affected as much as proximity CSs).
+    pub approach: bool,
 }
 
 /// The variants: the default, a one-at-a-time sweep of A, T_y and M, and each option ablated.
@@ -28,11 +31,15 @@ pub fn variants(base: &Params) -> Vec<Variant> {
             name: name.into(),
             params: p,
             forced: true,
+            approach: false,
         }
     };
     let mut out = vec![v("default", &|_| {})];
     for a in [0.0, 0.25, 0.5, 2.0, 4.0] {
         out.push(v(&format!("a={a}"), &|p| p.a = a));
+    }
+    for r in out.iter_mut() {
+        r.approach = true;
     }
     for t in [0.005, 0.05, 0.2] {
         out.push(v(&format!("t_y={t}"), &|p| p.t_y = t));
@@ -85,6 +92,8 @@ pub struct Row {
     pub selectivity: f64,
     /// Trials with every side CS selective.
     pub all_side: usize,
+    /// Median static-light starts reached of 20 (approach rows only).
+    pub approach_reached: Option<f64>,
     /// Trials.
     pub trials: usize,
 }
@@ -121,6 +130,9 @@ pub fn run(ctx: &Ctx) -> Report {
                 .filter(|t| fig12::every_side_cs_selective(t.controller.state(), &headings))
                 .count(),
             trials: trials.len(),
+            approach_reached: var
+                .approach
+                .then(|| super::approach::median_reached(&var.params, ctx.seed, ctx.trials)),
         };
         (row, curve)
     });
@@ -175,6 +187,7 @@ pub fn run(ctx: &Ctx) -> Report {
             r.cells_at_80.to_string(),
             r.selectivity.to_string(),
             r.all_side.to_string(),
+            r.approach_reached.map_or(String::new(), |a| a.to_string()),
             r.trials.to_string(),
         ]
     });
@@ -198,6 +211,7 @@ pub fn run(ctx: &Ctx) -> Report {
                     "cells_at_80",
                     "selectivity",
                     "all_side",
+                    "approach_reached",
                     "trials",
                 ],
                 table,
