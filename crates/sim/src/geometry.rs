@@ -1,7 +1,7 @@
 //! Plane geometry for the arena: segments, circles, ray casts, contact.
 
 /// A point or vector in metres.
-#[derive(Debug, Clone, Copy, PartialEq, Default)]
+#[derive(Debug, Clone, Copy, PartialEq, Default, serde::Serialize, serde::Deserialize)]
 pub struct V2 {
     /// x, m.
     pub x: f64,
@@ -31,7 +31,7 @@ impl V2 {
 }
 
 /// A wall or polygon edge.
-#[derive(Debug, Clone, Copy, PartialEq)]
+#[derive(Debug, Clone, Copy, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct Segment {
     /// One end.
     pub a: V2,
@@ -40,7 +40,7 @@ pub struct Segment {
 }
 
 /// A round obstacle.
-#[derive(Debug, Clone, Copy, PartialEq)]
+#[derive(Debug, Clone, Copy, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct Circle {
     /// Centre.
     pub c: V2,

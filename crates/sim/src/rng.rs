@@ -1,7 +1,7 @@
 //! A seeded generator (SplitMix64): the same seed gives the same run, bit for bit.
 
 /// SplitMix64, small and fast; good enough for noise and start poses.
-#[derive(Debug, Clone)]
+#[derive(Debug, Clone, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct Rng {
     state: u64,
     /// The second normal of the last Box-Muller pair, not yet used.

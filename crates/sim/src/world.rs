@@ -8,7 +8,7 @@ use crate::scenario::Scenario;
 use operant_core::SensorFrame;
 
 /// The robot's pose: position (m) and heading (rad, counter-clockwise from +x).
-#[derive(Debug, Clone, Copy, PartialEq, Default)]
+#[derive(Debug, Clone, Copy, PartialEq, Default, serde::Serialize, serde::Deserialize)]
 pub struct Pose2 {
     /// x, m.
     pub x: f64,
@@ -18,8 +18,9 @@ pub struct Pose2 {
     pub theta: f64,
 }
 
-/// A robot in an arena.
-#[derive(Debug, Clone)]
+/// A robot in an arena. Serialises whole (body, arena, pose, time, the
+/// generator's state): a restored world continues bit for bit.
+#[derive(Debug, Clone, serde::Serialize, serde::Deserialize)]
 pub struct World {
     /// The body.
     pub body: Body,
@@ -38,11 +39,15 @@ pub struct World {
     rng: Rng,
     /// Obstacles within sensing reach of the robot this step (indices), so
     /// that each ray tests a handful of shapes, not the whole arena.
+    #[serde(skip)]
     near_segments: Vec<usize>,
+    #[serde(skip)]
     near_circles: Vec<usize>,
     /// Robot centre to the farthest point a range sensor can see, m.
     reach: f64,
-    /// Where the near lists were gathered.
+    /// Where the near lists were gathered (NaN: not yet; a restored world
+    /// gathers again at its next `sense`, and `drive` scans everything until then).
+    #[serde(skip, default = "not_gathered")]
     gathered_at: V2,
     /// cos and sin of the outer rays' offsets from a sensor's axis (half the beam).
     beam: (f64, f64),
@@ -429,4 +434,8 @@ fn axes(poses: &[crate::body::Pose]) -> Vec<V2> {
         .iter()
         .map(|p| V2::angle(p.heading_deg.to_radians()))
         .collect()
+}
+
+fn not_gathered() -> V2 {
+    V2::new(f64::NAN, f64::NAN)
 }
