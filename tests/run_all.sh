@@ -38,6 +38,8 @@ if ls tests/python/test_*.py >/dev/null 2>&1; then
   log "python venv (.venv) with tests/requirements.txt"
   [ -x .venv/bin/python ] || python3 -m venv .venv
   .venv/bin/python -m pip install --quiet --disable-pip-version-check -r tests/requirements.txt
+  log "cargo xtask fmu (the FMUs the Python tests load)"
+  cargo xtask fmu
   log "pytest tests/python"
   .venv/bin/python -m pytest -q tests/python
 fi

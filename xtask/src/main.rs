@@ -81,14 +81,23 @@ fn fmu(state: Option<PathBuf>) -> Result<(), String> {
             .compression_method(zip::CompressionMethod::Stored)
             .unix_permissions(0o644);
         let mut add = |name: &str, bytes: &[u8], mode: u32| -> Result<(), String> {
-            z.start_file(name, opts.unix_permissions(mode)).map_err(|e| e.to_string())?;
+            z.start_file(name, opts.unix_permissions(mode))
+                .map_err(|e| e.to_string())?;
             z.write_all(bytes).map_err(|e| e.to_string())
         };
         add("modelDescription.xml", d.xml().as_bytes(), 0o644)?;
         add(&format!("binaries/linux64/{id}.so"), &so, 0o755)?;
-        add("documentation/index.html", doc_html(d, guid).as_bytes(), 0o644)?;
+        add(
+            "documentation/index.html",
+            doc_html(d, guid).as_bytes(),
+            0o644,
+        )?;
         if let (Some(s), true) = (&start, id.starts_with("OperantController")) {
-            add(&format!("resources/{}", operant_fmu::controller::START_STATE), s, 0o644)?;
+            add(
+                &format!("resources/{}", operant_fmu::controller::START_STATE),
+                s,
+                0o644,
+            )?;
         }
         z.finish().map_err(|e| e.to_string())?;
         std::fs::rename(&tmp, &out).map_err(|e| e.to_string())?;
@@ -109,7 +118,9 @@ fn main() -> ExitCode {
             fmu(state)
         }
         Some("model-description") => write_model_descriptions(),
-        _ => Err("usage: cargo xtask fmu [--state SNAPSHOT.json] | cargo xtask model-description".into()),
+        _ => Err(
+            "usage: cargo xtask fmu [--state SNAPSHOT.json] | cargo xtask model-description".into(),
+        ),
     };
     match r {
         Ok(()) => ExitCode::SUCCESS,

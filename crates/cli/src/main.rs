@@ -38,6 +38,10 @@ struct Common {
     /// Exit with status 2 when any bar is missed.
     #[arg(long)]
     check: bool,
+    /// Use every sensor of the body (8 IR and 8 light on the Khepera), as
+    /// the FMUs' controller variants do, not the paper's six front ones.
+    #[arg(long)]
+    all_sensors: bool,
 }
 
 #[derive(Subcommand)]
@@ -87,6 +91,7 @@ fn run(names: &[&str], robots: Vec<Robot>, c: &Common, reproduce: bool) -> Resul
         seed: c.seed,
         trials: c.trials as usize,
         robots,
+        all_sensors: c.all_sensors,
         progress: Box::new(move |m| b.set_message(m.to_string())),
     };
     let t0 = Instant::now();

@@ -11,6 +11,7 @@ fn ctx(trials: usize, robots: Vec<Robot>) -> Ctx {
         seed: 1,
         trials,
         robots,
+        all_sensors: false,
         progress: Box::new(|_| {}),
     }
 }

@@ -30,7 +30,11 @@ fn with(c: Fmi2Component, call: &str, f: impl FnOnce(&mut Instance) -> Fmi2Statu
         Ok(s) => s,
         Err(_) => {
             inst.state = st::FATAL;
-            inst.log(Fmi2Status::Fatal, 2, &format!("{call}: internal error (panic); the instance is unusable"));
+            inst.log(
+                Fmi2Status::Fatal,
+                2,
+                &format!("{call}: internal error (panic); the instance is unusable"),
+            );
             Fmi2Status::Fatal
         }
     }
@@ -93,12 +97,13 @@ pub fn resource_dir(uri: &str) -> Option<PathBuf> {
     let mut i = 0;
     while i < b.len() {
         let hex = |c: u8| (c as char).to_digit(16);
-        if b[i] == b'%' && i + 2 < b.len() {
-            if let (Some(h), Some(l)) = (hex(b[i + 1]), hex(b[i + 2])) {
-                out.push((h * 16 + l) as u8);
-                i += 3;
-                continue;
-            }
+        if b[i] == b'%'
+            && i + 2 < b.len()
+            && let (Some(h), Some(l)) = (hex(b[i + 1]), hex(b[i + 2]))
+        {
+            out.push((h * 16 + l) as u8);
+            i += 3;
+            continue;
         }
         out.push(b[i]);
         i += 1;
@@ -141,7 +146,13 @@ pub unsafe extern "C" fn fmi2Instantiate(
                 let text = CString::new(msg.replace('%', "%%")).unwrap_or_default();
                 // SAFETY: the importer's logger with NUL-terminated strings.
                 unsafe {
-                    l(env, cname.as_ptr(), Fmi2Status::Error, c"logStatusError".as_ptr(), text.as_ptr())
+                    l(
+                        env,
+                        cname.as_ptr(),
+                        Fmi2Status::Error,
+                        c"logStatusError".as_ptr(),
+                        text.as_ptr(),
+                    )
                 };
             }
         };
@@ -150,7 +161,9 @@ pub unsafe extern "C" fn fmi2Instantiate(
             return std::ptr::null_mut();
         }
         if fmu_type != Fmi2Type::CoSimulation {
-            say("fmi2Instantiate: only Co-Simulation is supported (fmuType must be fmi2CoSimulation)");
+            say(
+                "fmi2Instantiate: only Co-Simulation is supported (fmuType must be fmi2CoSimulation)",
+            );
             return std::ptr::null_mut();
         }
         let Some(guid) = cstr(fmu_guid) else {
@@ -176,8 +189,19 @@ pub unsafe extern "C" fn fmi2Instantiate(
                 return std::ptr::null_mut();
             }
         };
-        let inst = Instance::new(cname.clone(), desc, model, resources, logger, env, logging_on != 0);
-        inst.event(&format!("fmi2Instantiate: {} ({})", desc.header.model_identifier, guid));
+        let inst = Instance::new(
+            cname.clone(),
+            desc,
+            model,
+            resources,
+            logger,
+            env,
+            logging_on != 0,
+        );
+        inst.event(&format!(
+            "fmi2Instantiate: {} ({})",
+            desc.header.model_identifier, guid
+        ));
         Box::into_raw(Box::new(inst)) as Fmi2Component
     });
     r.unwrap_or(std::ptr::null_mut())
@@ -244,7 +268,10 @@ pub extern "C" fn fmi2SetupExperiment(
 ) -> Fmi2Status {
     with(c, "fmi2SetupExperiment", |i| {
         if !start_time.is_finite() {
-            return i.fail("fmi2SetupExperiment", &format!("startTime {start_time} is not finite"));
+            return i.fail(
+                "fmi2SetupExperiment",
+                &format!("startTime {start_time} is not finite"),
+            );
         }
         i.time = start_time;
         Fmi2Status::Ok
@@ -263,13 +290,15 @@ pub extern "C" fn fmi2EnterInitializationMode(c: Fmi2Component) -> Fmi2Status {
 /// fmi2ExitInitializationMode: the model builds itself from its parameters.
 #[unsafe(no_mangle)]
 pub extern "C" fn fmi2ExitInitializationMode(c: Fmi2Component) -> Fmi2Status {
-    with(c, "fmi2ExitInitializationMode", |i| match i.model.initialize() {
-        Ok(()) => {
-            i.state = st::STEP_COMPLETE;
-            i.event("fmi2ExitInitializationMode: ready");
-            Fmi2Status::Ok
+    with(c, "fmi2ExitInitializationMode", |i| {
+        match i.model.initialize() {
+            Ok(()) => {
+                i.state = st::STEP_COMPLETE;
+                i.event("fmi2ExitInitializationMode: ready");
+                Fmi2Status::Ok
+            }
+            Err(e) => i.fail("fmi2ExitInitializationMode", &e),
         }
-        Err(e) => i.fail("fmi2ExitInitializationMode", &e),
     })
 }
 
@@ -286,14 +315,16 @@ pub extern "C" fn fmi2Terminate(c: Fmi2Component) -> Fmi2Status {
 /// (also the way out of the error state).
 #[unsafe(no_mangle)]
 pub extern "C" fn fmi2Reset(c: Fmi2Component) -> Fmi2Status {
-    with(c, "fmi2Reset", |i| match (i.desc.make)(i.resources.as_deref()) {
-        Ok(m) => {
-            i.model = m;
-            i.state = st::INSTANTIATED;
-            i.time = 0.0;
-            Fmi2Status::Ok
+    with(c, "fmi2Reset", |i| {
+        match (i.desc.make)(i.resources.as_deref()) {
+            Ok(m) => {
+                i.model = m;
+                i.state = st::INSTANTIATED;
+                i.time = 0.0;
+                Fmi2Status::Ok
+            }
+            Err(e) => i.fail("fmi2Reset", &e),
         }
-        Err(e) => i.fail("fmi2Reset", &e),
     })
 }
 
@@ -312,7 +343,8 @@ macro_rules! getter {
         ) -> Fmi2Status {
             with(c, $call, |i| {
                 // SAFETY: n value references and n values.
-                let (Some(vr), Some(out)) = (unsafe { slice(vr, n) }, unsafe { slice_mut(value, n) })
+                let (Some(vr), Some(out)) =
+                    (unsafe { slice(vr, n) }, unsafe { slice_mut(value, n) })
                 else {
                     return i.fail($call, "vr or value is NULL");
                 };
@@ -348,14 +380,17 @@ pub unsafe extern "C" fn fmi2GetString(
 ) -> Fmi2Status {
     with(c, "fmi2GetString", |i| {
         // SAFETY: n value references and n values.
-        let (Some(vr), Some(out)) = (unsafe { slice(vr, n) }, unsafe { slice_mut(value, n) }) else {
+        let (Some(vr), Some(out)) = (unsafe { slice(vr, n) }, unsafe { slice_mut(value, n) })
+        else {
             return i.fail("fmi2GetString", "vr or value is NULL");
         };
         let mut held = Vec::with_capacity(n);
         for &r in vr {
             match i.readable(r, "String") {
                 Ok(idx) => match i.model.get(idx) {
-                    Value::String(s) => held.push(CString::new(s.replace('\0', " ")).unwrap_or_default()),
+                    Value::String(s) => {
+                        held.push(CString::new(s.replace('\0', " ")).unwrap_or_default())
+                    }
                     _ => return i.fail("fmi2GetString", "internal type mismatch"),
                 },
                 Err(e) => return i.fail("fmi2GetString", &e),
@@ -402,20 +437,37 @@ macro_rules! setter {
     };
 }
 
-setter!(fmi2SetReal, "fmi2SetReal", Fmi2Real, |x: f64| Ok(Value::Real(x)));
-setter!(fmi2SetInteger, "fmi2SetInteger", Fmi2Integer, |x: c_int| Ok(Value::Integer(x)));
-setter!(fmi2SetBoolean, "fmi2SetBoolean", Fmi2Boolean, |x: c_int| Ok(Value::Boolean(x != 0)));
-setter!(fmi2SetString, "fmi2SetString", Fmi2String, |p: Fmi2String| {
-    if p.is_null() {
-        Err("a string value is NULL".to_string())
-    } else {
-        // SAFETY: NUL-terminated.
-        unsafe { CStr::from_ptr(p) }
-            .to_str()
-            .map(|s| Value::String(s.to_string()))
-            .map_err(|_| "a string value is not UTF-8".to_string())
+setter!(fmi2SetReal, "fmi2SetReal", Fmi2Real, |x: f64| Ok(
+    Value::Real(x)
+));
+setter!(
+    fmi2SetInteger,
+    "fmi2SetInteger",
+    Fmi2Integer,
+    |x: c_int| Ok(Value::Integer(x))
+);
+setter!(
+    fmi2SetBoolean,
+    "fmi2SetBoolean",
+    Fmi2Boolean,
+    |x: c_int| Ok(Value::Boolean(x != 0))
+);
+setter!(
+    fmi2SetString,
+    "fmi2SetString",
+    Fmi2String,
+    |p: Fmi2String| {
+        if p.is_null() {
+            Err("a string value is NULL".to_string())
+        } else {
+            // SAFETY: NUL-terminated.
+            unsafe { CStr::from_ptr(p) }
+                .to_str()
+                .map(|s| Value::String(s.to_string()))
+                .map_err(|_| "a string value is not UTF-8".to_string())
+        }
     }
-});
+);
 
 /// A saved state: the communication point and the model's bytes.
 struct Saved(Vec<u8>);
@@ -493,7 +545,10 @@ pub unsafe extern "C" fn fmi2SetFMUstate(c: Fmi2Component, state: Fmi2FmuState) 
 /// # Safety
 /// `state` points to a state pointer this library made (or NULL).
 #[unsafe(no_mangle)]
-pub unsafe extern "C" fn fmi2FreeFMUstate(c: Fmi2Component, state: *mut Fmi2FmuState) -> Fmi2Status {
+pub unsafe extern "C" fn fmi2FreeFMUstate(
+    c: Fmi2Component,
+    state: *mut Fmi2FmuState,
+) -> Fmi2Status {
     with(c, "fmi2FreeFMUstate", |_| {
         if !state.is_null() {
             // SAFETY: a valid pointer to a state pointer.
@@ -546,7 +601,10 @@ pub unsafe extern "C" fn fmi2SerializeFMUstate(
         // SAFETY: a state this library made.
         let b = unsafe { &(*(state as *const Saved)).0 };
         if size < b.len() {
-            return i.fail("fmi2SerializeFMUstate", &format!("size {size} is less than the {} bytes needed", b.len()));
+            return i.fail(
+                "fmi2SerializeFMUstate",
+                &format!("size {size} is less than the {} bytes needed", b.len()),
+            );
         }
         // SAFETY: bytes has room for size >= b.len() bytes.
         unsafe { std::ptr::copy_nonoverlapping(b.as_ptr(), bytes as *mut u8, b.len()) };
@@ -596,7 +654,11 @@ pub unsafe extern "C" fn fmi2DeSerializeFMUstate(
 
 fn unsupported(c: Fmi2Component, call: &str, what: &str) -> Fmi2Status {
     with(c, call, |i| {
-        i.log(Fmi2Status::Error, 2, &format!("{call}: {what} not supported"));
+        i.log(
+            Fmi2Status::Error,
+            2,
+            &format!("{call}: {what} not supported"),
+        );
         Fmi2Status::Error
     })
 }
@@ -612,7 +674,11 @@ pub extern "C" fn fmi2GetDirectionalDerivative(
     _dv_known: *const Fmi2Real,
     _dv_unknown: *mut Fmi2Real,
 ) -> Fmi2Status {
-    unsupported(c, "fmi2GetDirectionalDerivative", "directional derivatives are")
+    unsupported(
+        c,
+        "fmi2GetDirectionalDerivative",
+        "directional derivatives are",
+    )
 }
 
 /// fmi2SetRealInputDerivatives: not supported (fmi2Error, logged).
@@ -648,7 +714,7 @@ pub extern "C" fn fmi2DoStep(
     _no_set_prior: Fmi2Boolean,
 ) -> Fmi2Status {
     with(c, "fmi2DoStep", |i| {
-        if !t.is_finite() || !(h.is_finite() && h > 0.0) {
+        if !(t.is_finite() && h.is_finite() && h > 0.0) {
             return i.fail("fmi2DoStep", &format!("currentCommunicationPoint {t} and communicationStepSize {h} must be finite, the step positive"));
         }
         match i.model.do_step(t, h) {
@@ -669,9 +735,17 @@ pub extern "C" fn fmi2CancelStep(c: Fmi2Component) -> Fmi2Status {
 
 /// fmi2GetStatus: only for asynchronous steps; fmi2Discard.
 #[unsafe(no_mangle)]
-pub extern "C" fn fmi2GetStatus(c: Fmi2Component, _s: Fmi2StatusKind, _v: *mut Fmi2Status) -> Fmi2Status {
+pub extern "C" fn fmi2GetStatus(
+    c: Fmi2Component,
+    _s: Fmi2StatusKind,
+    _v: *mut Fmi2Status,
+) -> Fmi2Status {
     with(c, "fmi2GetStatus", |i| {
-        i.log(Fmi2Status::Discard, 0, "fmi2GetStatus: steps are synchronous");
+        i.log(
+            Fmi2Status::Discard,
+            0,
+            "fmi2GetStatus: steps are synchronous",
+        );
         Fmi2Status::Discard
     })
 }
@@ -681,7 +755,11 @@ pub extern "C" fn fmi2GetStatus(c: Fmi2Component, _s: Fmi2StatusKind, _v: *mut F
 /// # Safety
 /// `value` valid.
 #[unsafe(no_mangle)]
-pub unsafe extern "C" fn fmi2GetRealStatus(c: Fmi2Component, s: Fmi2StatusKind, value: *mut Fmi2Real) -> Fmi2Status {
+pub unsafe extern "C" fn fmi2GetRealStatus(
+    c: Fmi2Component,
+    s: Fmi2StatusKind,
+    value: *mut Fmi2Real,
+) -> Fmi2Status {
     with(c, "fmi2GetRealStatus", |i| {
         if value.is_null() {
             return i.fail("fmi2GetRealStatus", "value is NULL");
@@ -698,7 +776,11 @@ pub unsafe extern "C" fn fmi2GetRealStatus(c: Fmi2Component, s: Fmi2StatusKind, 
 
 /// fmi2GetIntegerStatus: nothing to report; fmi2Discard.
 #[unsafe(no_mangle)]
-pub extern "C" fn fmi2GetIntegerStatus(c: Fmi2Component, _s: Fmi2StatusKind, _v: *mut Fmi2Integer) -> Fmi2Status {
+pub extern "C" fn fmi2GetIntegerStatus(
+    c: Fmi2Component,
+    _s: Fmi2StatusKind,
+    _v: *mut Fmi2Integer,
+) -> Fmi2Status {
     with(c, "fmi2GetIntegerStatus", |_| Fmi2Status::Discard)
 }
 
@@ -707,7 +789,11 @@ pub extern "C" fn fmi2GetIntegerStatus(c: Fmi2Component, _s: Fmi2StatusKind, _v:
 /// # Safety
 /// `value` valid.
 #[unsafe(no_mangle)]
-pub unsafe extern "C" fn fmi2GetBooleanStatus(c: Fmi2Component, s: Fmi2StatusKind, value: *mut Fmi2Boolean) -> Fmi2Status {
+pub unsafe extern "C" fn fmi2GetBooleanStatus(
+    c: Fmi2Component,
+    s: Fmi2StatusKind,
+    value: *mut Fmi2Boolean,
+) -> Fmi2Status {
     with(c, "fmi2GetBooleanStatus", |i| {
         if value.is_null() {
             return i.fail("fmi2GetBooleanStatus", "value is NULL");
@@ -724,6 +810,10 @@ pub unsafe extern "C" fn fmi2GetBooleanStatus(c: Fmi2Component, s: Fmi2StatusKin
 
 /// fmi2GetStringStatus: nothing to report; fmi2Discard.
 #[unsafe(no_mangle)]
-pub extern "C" fn fmi2GetStringStatus(c: Fmi2Component, _s: Fmi2StatusKind, _v: *mut Fmi2String) -> Fmi2Status {
+pub extern "C" fn fmi2GetStringStatus(
+    c: Fmi2Component,
+    _s: Fmi2StatusKind,
+    _v: *mut Fmi2String,
+) -> Fmi2Status {
     with(c, "fmi2GetStringStatus", |_| Fmi2Status::Discard)
 }

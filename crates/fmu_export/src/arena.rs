@@ -45,8 +45,12 @@ fn table(b: &Body, default_scenario: &str) -> (Vec<Var>, Idx) {
     ));
     let seed = v.len();
     v.push(
-        Var::parameter("seed", Value::Integer(1), "seed of the start pose, sensor noise and slip")
-            .range(Some(0.0), None),
+        Var::parameter(
+            "seed",
+            Value::Integer(1),
+            "seed of the start pose, sensor noise and slip",
+        )
+        .range(Some(0.0), None),
     );
     let free = v.len();
     v.push(Var::parameter(
@@ -56,9 +60,17 @@ fn table(b: &Body, default_scenario: &str) -> (Vec<Var>, Idx) {
     ).tunable());
     let m = b.max_wheel_speed;
     let wheel_left = v.len();
-    v.push(Var::input("wheel_left", Value::Real(0.0), "left wheel speed").unit("m/s").range(Some(-m), Some(m)));
+    v.push(
+        Var::input("wheel_left", Value::Real(0.0), "left wheel speed")
+            .unit("m/s")
+            .range(Some(-m), Some(m)),
+    );
     let wheel_right = v.len();
-    v.push(Var::input("wheel_right", Value::Real(0.0), "right wheel speed").unit("m/s").range(Some(-m), Some(m)));
+    v.push(
+        Var::input("wheel_right", Value::Real(0.0), "right wheel speed")
+            .unit("m/s")
+            .range(Some(-m), Some(m)),
+    );
     let sonar = matches!(b.range, operant_sim::body::RangeModel::Sonar { .. });
     let proximity = v.len();
     for (i, p) in b.proximity.iter().enumerate() {
@@ -67,7 +79,11 @@ fn table(b: &Body, default_scenario: &str) -> (Vec<Var>, Idx) {
             Value::Real(0.0),
             &format!(
                 "{} at {:+.0} deg",
-                if sonar { "sonar range" } else { "IR proximity (larger = closer)" },
+                if sonar {
+                    "sonar range"
+                } else {
+                    "IR proximity (larger = closer)"
+                },
                 p.heading_deg
             ),
         );
@@ -81,17 +97,35 @@ fn table(b: &Body, default_scenario: &str) -> (Vec<Var>, Idx) {
         v.push(Var::output(
             &format!("light[{}]", i + 1),
             Value::Real(0.0),
-            &format!("ambient light at {:+.0} deg (lower = brighter)", p.heading_deg),
+            &format!(
+                "ambient light at {:+.0} deg (lower = brighter)",
+                p.heading_deg
+            ),
         ));
     }
     let collision = v.len();
-    v.push(Var::output("collision", Value::Boolean(false), "the UCS: the body pushes into an obstacle, or a sonar reads its minimum range"));
+    v.push(Var::output(
+        "collision",
+        Value::Boolean(false),
+        "the UCS: the body pushes into an obstacle, or a sonar reads its minimum range",
+    ));
     let light_increase = v.len();
-    v.push(Var::output("light_increase", Value::Boolean(false), "summed normalised light rose by more than 0.02 since the last step"));
+    v.push(Var::output(
+        "light_increase",
+        Value::Boolean(false),
+        "summed normalised light rose by more than 0.02 since the last step",
+    ));
     let x = v.len();
     v.push(Var::output("x", Value::Real(0.0), "true position x").unit("m"));
     v.push(Var::output("y", Value::Real(0.0), "true position y").unit("m"));
-    v.push(Var::output("theta", Value::Real(0.0), "true heading, counter-clockwise from +x").unit("rad"));
+    v.push(
+        Var::output(
+            "theta",
+            Value::Real(0.0),
+            "true heading, counter-clockwise from +x",
+        )
+        .unit("rad"),
+    );
     let end = v.len();
     (
         v,
@@ -200,7 +234,10 @@ impl ArenaModel {
         })?;
         let name = Path::new(&self.scenario);
         if name.components().count() != 1 {
-            return Err(format!("scenario {:?}: give a file name inside resources/", self.scenario));
+            return Err(format!(
+                "scenario {:?}: give a file name inside resources/",
+                self.scenario
+            ));
         }
         let f = dir.join(name);
         let text = std::fs::read_to_string(&f).map_err(|e| format!("{}: {e}", f.display()))?;
@@ -223,7 +260,9 @@ impl ArenaModel {
                     (o + g * r).clamp(0.0, 1.0)
                 })
                 .sum();
-            self.light_increase = self.brightness.is_some_and(|last| b - last > LIGHT_INCREASE);
+            self.light_increase = self
+                .brightness
+                .is_some_and(|last| b - last > LIGHT_INCREASE);
             self.brightness = Some(b);
         }
     }
@@ -239,7 +278,9 @@ impl Model for ArenaModel {
             v if v == i.free => Value::Boolean(self.free),
             v if v == i.wheel_left => Value::Real(self.wheels.0),
             v if v == i.wheel_right => Value::Real(self.wheels.1),
-            v if v >= i.proximity && v < i.light => Value::Real(self.frame.proximity[v - i.proximity]),
+            v if v >= i.proximity && v < i.light => {
+                Value::Real(self.frame.proximity[v - i.proximity])
+            }
             v if v >= i.light && v < i.collision => Value::Real(self.frame.light[v - i.light]),
             v if v == i.collision => Value::Boolean(self.frame.collision),
             v if v == i.light_increase => Value::Boolean(self.light_increase),
@@ -265,7 +306,8 @@ impl Model for ArenaModel {
 
     fn initialize(&mut self) -> Result<(), String> {
         let sc = self.load_scenario()?;
-        let seed = u64::try_from(self.seed).map_err(|_| format!("seed = {} must be >= 0", self.seed))?;
+        let seed =
+            u64::try_from(self.seed).map_err(|_| format!("seed = {} must be >= 0", self.seed))?;
         self.world = Some(World::new(self.body.clone(), &sc, seed));
         self.collided = false;
         self.brightness = None;

@@ -173,13 +173,36 @@ fn table(body_name: &str) -> (Vec<Var>, Layout, SensorLayout, Wheels) {
         .range(Some(-1.0), Some(f64::from(i32::MAX))),
     );
     let outputs = v.len();
-    v.push(Var::output("omega", Value::Real(0.0), "angular velocity of the winning node (eq 10), counter-clockwise positive").unit("rad/s"));
+    v.push(
+        Var::output(
+            "omega",
+            Value::Real(0.0),
+            "angular velocity of the winning node (eq 10), counter-clockwise positive",
+        )
+        .unit("rad/s"),
+    );
     v.push(Var::output("wheel_left", Value::Real(0.0), "left wheel speed").unit("m/s"));
     v.push(Var::output("wheel_right", Value::Real(0.0), "right wheel speed").unit("m/s"));
-    v.push(Var::output("winner", Value::Integer(0), "J, the winning angular-map node (0 = fastest right turn)"));
-    v.push(Var::output("fear", Value::Real(0.0), "fear drive activation y (eq 2)"));
-    v.push(Var::output("pleasure", Value::Real(0.0), "pleasure drive activation y (eq 2)"));
-    v.push(Var::output("hunger", Value::Real(0.0), "hunger signal (section 4.3; 1 when the cycle is off)"));
+    v.push(Var::output(
+        "winner",
+        Value::Integer(0),
+        "J, the winning angular-map node (0 = fastest right turn)",
+    ));
+    v.push(Var::output(
+        "fear",
+        Value::Real(0.0),
+        "fear drive activation y (eq 2)",
+    ));
+    v.push(Var::output(
+        "pleasure",
+        Value::Real(0.0),
+        "pleasure drive activation y (eq 2)",
+    ));
+    v.push(Var::output(
+        "hunger",
+        Value::Real(0.0),
+        "hunger signal (section 4.3; 1 when the cycle is off)",
+    ));
     let end = v.len();
     (
         v,
@@ -292,7 +315,8 @@ impl ControllerModel {
         let (_, idx, layout, wheels) = table(body_name);
         let start = match resources.map(|r| r.join(START_STATE)) {
             Some(f) if f.exists() => {
-                let text = std::fs::read_to_string(&f).map_err(|e| format!("{}: {e}", f.display()))?;
+                let text =
+                    std::fs::read_to_string(&f).map_err(|e| format!("{}: {e}", f.display()))?;
                 Some(
                     serde_json::from_str::<Snapshot>(&text)
                         .map_err(|e| format!("{}: {e}", f.display()))?,
@@ -331,7 +355,9 @@ impl Model for ControllerModel {
         match vr {
             v if v < i.params => self.params[v].1.clone(),
             v if v == i.learning => Value::Boolean(self.learning),
-            v if v >= i.proximity && v < i.light => Value::Real(self.frame.proximity[v - i.proximity]),
+            v if v >= i.proximity && v < i.light => {
+                Value::Real(self.frame.proximity[v - i.proximity])
+            }
             v if v >= i.light && v < i.collision => Value::Real(self.frame.light[v - i.light]),
             v if v == i.collision => Value::Boolean(self.frame.collision),
             v if v == i.target_angle => Value::Real(self.frame.target_angle),
@@ -365,7 +391,9 @@ impl Model for ControllerModel {
             (k, Value::Real(x)) if k >= i.proximity && k < i.light => {
                 self.frame.proximity[k - i.proximity] = x
             }
-            (k, Value::Real(x)) if k >= i.light && k < i.collision => self.frame.light[k - i.light] = x,
+            (k, Value::Real(x)) if k >= i.light && k < i.collision => {
+                self.frame.light[k - i.light] = x
+            }
             (k, Value::Boolean(b)) if k == i.collision => self.frame.collision = b,
             (k, Value::Real(x)) if k == i.target_angle => self.frame.target_angle = x,
             (k, Value::Integer(n)) if k == i.explore_node => self.explore_node = n,
@@ -378,7 +406,9 @@ impl Model for ControllerModel {
     fn initialize(&mut self) -> Result<(), String> {
         let params = params_from(&self.params)?;
         let mut c = match &self.start {
-            Some(s) => Controller::from_state(params, self.layout.clone(), self.wheels, s.state.clone()),
+            Some(s) => {
+                Controller::from_state(params, self.layout.clone(), self.wheels, s.state.clone())
+            }
             None => Controller::new(params, self.layout.clone(), self.wheels),
         }
         .map_err(|e| e.to_string())?;
@@ -391,10 +421,10 @@ impl Model for ControllerModel {
         let c = self.ctl.as_mut().ok_or("not initialised")?;
         let nodes = c.params().nodes;
         let explore = usize::try_from(self.explore_node).ok();
-        if let Some(k) = explore {
-            if k >= nodes {
-                return Err(format!("explore_node = {k}, but the map has {nodes} nodes"));
-            }
+        if let Some(k) = explore
+            && k >= nodes
+        {
+            return Err(format!("explore_node = {k}, but the map has {nodes} nodes"));
         }
         let target = self.frame.target_angle;
         if let Some(k) = explore {

@@ -42,24 +42,41 @@ pub mod st {
 /// Which states allow each call (Reference-FMUs' masks for Co-Simulation).
 pub fn allowed(call: &str) -> u32 {
     use st::*;
-    let free = INSTANTIATED | INIT | STEP_COMPLETE | STEP_FAILED | STEP_CANCELED | TERMINATED | ERROR;
+    let free =
+        INSTANTIATED | INIT | STEP_COMPLETE | STEP_FAILED | STEP_CANCELED | TERMINATED | ERROR;
     let get = INIT | STEP_COMPLETE | STEP_FAILED | STEP_CANCELED | TERMINATED | ERROR;
     match call {
         "fmi2SetDebugLogging" => ANY,
-        "fmi2FreeInstance" | "fmi2Reset" | "fmi2GetFMUstate" | "fmi2SetFMUstate"
-        | "fmi2FreeFMUstate" | "fmi2SerializedFMUstateSize" | "fmi2SerializeFMUstate"
+        "fmi2FreeInstance"
+        | "fmi2Reset"
+        | "fmi2GetFMUstate"
+        | "fmi2SetFMUstate"
+        | "fmi2FreeFMUstate"
+        | "fmi2SerializedFMUstateSize"
+        | "fmi2SerializeFMUstate"
         | "fmi2DeSerializeFMUstate" => free,
         "fmi2SetupExperiment" | "fmi2EnterInitializationMode" => INSTANTIATED,
         "fmi2ExitInitializationMode" => INIT,
         "fmi2Terminate" => STEP_COMPLETE | STEP_FAILED,
-        "fmi2GetReal" | "fmi2GetInteger" | "fmi2GetBoolean" | "fmi2GetString"
+        "fmi2GetReal"
+        | "fmi2GetInteger"
+        | "fmi2GetBoolean"
+        | "fmi2GetString"
         | "fmi2GetDirectionalDerivative" => get,
-        "fmi2SetReal" | "fmi2SetInteger" | "fmi2SetBoolean" | "fmi2SetString"
+        "fmi2SetReal"
+        | "fmi2SetInteger"
+        | "fmi2SetBoolean"
+        | "fmi2SetString"
         | "fmi2SetRealInputDerivatives" => INSTANTIATED | INIT | STEP_COMPLETE,
-        "fmi2GetRealOutputDerivatives" => STEP_COMPLETE | STEP_FAILED | STEP_CANCELED | TERMINATED | ERROR,
+        "fmi2GetRealOutputDerivatives" => {
+            STEP_COMPLETE | STEP_FAILED | STEP_CANCELED | TERMINATED | ERROR
+        }
         "fmi2DoStep" => STEP_COMPLETE,
         "fmi2CancelStep" => STEP_IN_PROGRESS,
-        "fmi2GetStatus" | "fmi2GetRealStatus" | "fmi2GetIntegerStatus" | "fmi2GetBooleanStatus"
+        "fmi2GetStatus"
+        | "fmi2GetRealStatus"
+        | "fmi2GetIntegerStatus"
+        | "fmi2GetBooleanStatus"
         | "fmi2GetStringStatus" => STEP_COMPLETE | STEP_IN_PROGRESS | STEP_FAILED | TERMINATED,
         _ => 0,
     }
@@ -69,7 +86,10 @@ pub fn allowed(call: &str) -> u32 {
 pub const CATEGORIES: [(&str, &str); 4] = [
     ("logEvents", "calls into the FMU and what they did"),
     ("logStatusWarning", "calls that returned fmi2Warning"),
-    ("logStatusError", "calls that returned fmi2Error or fmi2Fatal"),
+    (
+        "logStatusError",
+        "calls that returned fmi2Error or fmi2Fatal",
+    ),
     ("logAll", "everything"),
 ];
 
@@ -137,13 +157,20 @@ impl Instance {
         // The logger formats with printf: no '%' may reach it unescaped, and
         // a NUL would cut the message.
         let text = msg.replace('%', "%%").replace('\0', " ");
-        let (Ok(cat), Ok(text)) = (CString::new(CATEGORIES[category].0), CString::new(text))
-        else {
+        let (Ok(cat), Ok(text)) = (CString::new(CATEGORIES[category].0), CString::new(text)) else {
             return;
         };
         // SAFETY: the importer's logger, called with NUL-terminated strings
         // that live for the call and no variadic arguments.
-        unsafe { logger(self.env, self.name.as_ptr(), status, cat.as_ptr(), text.as_ptr()) };
+        unsafe {
+            logger(
+                self.env,
+                self.name.as_ptr(),
+                status,
+                cat.as_ptr(),
+                text.as_ptr(),
+            )
+        };
     }
 
     /// A call was refused: log it, enter the error state, return fmi2Error.
@@ -195,7 +222,11 @@ impl Instance {
             .get(vr as usize)
             .ok_or_else(|| format!("unknown value reference {vr}"))?;
         if v.start.type_name() != ty {
-            return Err(format!("{} (value reference {vr}) is a {}, not a {ty}", v.name, v.start.type_name()));
+            return Err(format!(
+                "{} (value reference {vr}) is a {}, not a {ty}",
+                v.name,
+                v.start.type_name()
+            ));
         }
         Ok(vr as usize)
     }

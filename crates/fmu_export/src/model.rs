@@ -21,6 +21,9 @@ pub trait Model: Send {
     fn restore(&mut self, bytes: &[u8]) -> Result<(), String>;
 }
 
+/// Makes a fresh instance with start values from the FMU's resources directory.
+pub type Make = fn(resources: Option<&Path>) -> Result<Box<dyn Model>, String>;
+
 /// One FMU: its header, its variables, and how to make an instance.
 pub struct Description {
     /// modelDescription.xml's header.
@@ -29,7 +32,7 @@ pub struct Description {
     pub vars: Vec<Var>,
     /// A fresh instance with start values; `resources` is the FMU's
     /// resources directory when the importer gave one.
-    pub make: fn(resources: Option<&Path>) -> Result<Box<dyn Model>, String>,
+    pub make: Make,
 }
 
 impl Description {

@@ -206,7 +206,9 @@ pub fn model_description(h: &Header, vars: &[Var], guid: &str) -> String {
     }
     x.push_str("  <LogCategories>\n");
     for (c, d) in crate::instance::CATEGORIES {
-        x.push_str(&format!("    <Category name=\"{c}\" description=\"{d}\"/>\n"));
+        x.push_str(&format!(
+            "    <Category name=\"{c}\" description=\"{d}\"/>\n"
+        ));
     }
     x.push_str("  </LogCategories>\n");
     x.push_str(&format!(

@@ -15,7 +15,7 @@ pub fn first_at_most(points: &[Point], bar: f64) -> Option<usize> {
 
 /// Run the Fig 11 protocol for one robot.
 pub fn run(ctx: &Ctx, robot: Robot) -> Report {
-    let (body, scenario) = robot.setup();
+    let (body, scenario) = robot.setup_for(ctx);
     let cfg = Config {
         trials: ctx.trials,
         seed: ctx.seed,

@@ -42,6 +42,16 @@ impl Robot {
         }
     }
 
+    /// Its body and arena as `ctx` asks for them.
+    pub fn setup_for(self, ctx: &Ctx) -> (Body, Scenario) {
+        let (mut b, s) = self.setup();
+        if ctx.all_sensors {
+            b.used_proximity = (0..b.proximity.len()).collect();
+            b.used_light = (0..b.light_sensors.len()).collect();
+        }
+        (b, s)
+    }
+
     /// Lower-case name.
     pub fn name(self) -> &'static str {
         match self {
@@ -66,6 +76,9 @@ pub struct Ctx {
     pub trials: usize,
     /// Robots for `learning-curve` and `weights`.
     pub robots: Vec<Robot>,
+    /// Use every sensor of the body, not the paper's six front ones (the
+    /// layout of the FMUs' controller variants).
+    pub all_sensors: bool,
     /// Called with a short message as work progresses.
     pub progress: Box<dyn Fn(&str) + Send + Sync>,
 }

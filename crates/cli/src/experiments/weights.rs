@@ -35,7 +35,7 @@ pub fn drive_at_distance(ctl: &Controller, body: &Body, d: f64) -> f64 {
 
 /// Train `ctx.trials` controllers with the Fig 11 protocol and show their weights.
 pub fn run(ctx: &Ctx, robot: Robot) -> Report {
-    let (body, scenario) = robot.setup();
+    let (body, scenario) = robot.setup_for(ctx);
     let cfg = learning_curve::Config {
         trials: ctx.trials,
         seed: ctx.seed,

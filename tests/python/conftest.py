@@ -1,0 +1,43 @@
+"""Shared fixtures: the FMUs built by `cargo xtask fmu`, and the Rust CLI."""
+
+import json
+import os
+import pathlib
+import subprocess
+
+import pytest
+
+ROOT = pathlib.Path(__file__).resolve().parents[2]
+DIST = ROOT / "dist"
+MODELS = [
+    "OperantControllerKhepera",
+    "OperantControllerPioneer",
+    "OperantArenaKhepera",
+    "OperantArenaPioneer",
+]
+
+
+@pytest.fixture(scope="session")
+def dist():
+    """dist/ with every FMU; built here unless the test command already did."""
+    if not all((DIST / f"{m}.fmu").exists() for m in MODELS):
+        subprocess.run(["cargo", "xtask", "fmu"], cwd=ROOT, check=True)
+    return DIST
+
+
+@pytest.fixture(scope="session")
+def operant_cli():
+    """Run the `operant` CLI (release) and return its JSON on stdout."""
+    subprocess.run(["cargo", "build", "--release", "-q", "-p", "operant"], cwd=ROOT, check=True)
+    exe = pathlib.Path(os.environ.get("CARGO_TARGET_DIR", ROOT / "target")) / "release" / "operant"
+
+    def run(*args):
+        out = subprocess.run(
+            [str(exe), *args, "--json", "-", "--out", str(ROOT / "target" / "pytest-out")],
+            cwd=ROOT,
+            check=True,
+            capture_output=True,
+        )
+        return json.loads(out.stdout)
+
+    return run

@@ -1,0 +1,210 @@
+"""The FMUs against fmpy, an independent FMI 2.0 importer (issue #4)."""
+
+import math
+
+import numpy as np
+import pytest
+from fmpy import simulate_fmu
+from fmpy.fmi1 import FMICallException
+from fmpy.validation import validate_fmu
+
+from conftest import MODELS
+from fmu_util import Slave, names
+
+KHEPERA_CTL = "OperantControllerKhepera.fmu"
+KHEPERA_ARENA = "OperantArenaKhepera.fmu"
+SENSORS = names("proximity", 8) + names("light", 8)
+
+
+@pytest.mark.parametrize("model", MODELS)
+def test_fmpy_validation_finds_no_problem(dist, model):
+    assert validate_fmu(str(dist / f"{model}.fmu")) == []
+
+
+def _signals(pulses):
+    """Left obstacle pattern paired with collisions while turning left (0-10 s),
+    nothing (10-12 s), the same pattern straight on with no collision (12-20 s)."""
+    t = np.round(np.arange(0, 20.0001, 0.1), 10)
+    dtype = [("time", float), ("collision", bool), ("target_angle", float)] + [
+        (f"proximity[{i}]", float) for i in range(1, 9)
+    ]
+    s = np.zeros(len(t), dtype=dtype)
+    s["time"] = t
+    pattern = (t < 10) | (t >= 12)
+    for i, v in [(1, 300.0), (2, 800.0), (3, 500.0)]:
+        s[f"proximity[{i}]"] = np.where(pattern, v, 0.0)
+    s["target_angle"] = np.where(t < 10, 0.6, 0.0)
+    if pulses:
+        s["collision"] = (t < 10) & (np.abs(t - np.round(t)) < 1e-6) & (t >= 1)
+    return s
+
+
+def test_simulate_fmu_collisions_paired_with_a_pattern_teach_a_turn_away(dist):
+    """Eq 7: after collisions paired with an obstacle on the left while turning
+    left, the same pattern alone makes the map turn right (omega < 0)."""
+    out = ["omega", "winner", "fear"]
+    trained = simulate_fmu(str(dist / KHEPERA_CTL), stop_time=20.0, step_size=0.1, input=_signals(True), output=out)
+    control = simulate_fmu(str(dist / KHEPERA_CTL), stop_time=20.0, step_size=0.1, input=_signals(False), output=out)
+    late = lambda r: r[(r["time"] > 13) & (r["time"] < 20)]
+    assert np.all(late(control)["omega"] == 0.0), "no UCS, no learning: straight on"
+    assert np.all(late(trained)["omega"] < -0.1), late(trained)[:5]
+    assert np.all(late(trained)["fear"] > 0), "the CS pattern alone now fires the fear drive (eq 2)"
+
+
+def _sense(arena, ctl):
+    ctl.set_reals(SENSORS, arena.get_reals(SENSORS))
+    col = arena.get("collision")
+    ctl.set("collision", col)
+    return col
+
+
+def _act(ctl, arena):
+    ctl.step()
+    arena.set_reals(["wheel_left", "wheel_right"], ctl.get_reals(["wheel_left", "wheel_right"]))
+    arena.step()
+
+
+def _evaluate(dist, ctl, seed):
+    """500 steps, learning off, from a new start; the controller's state is put back."""
+    saved = ctl.fmu.getFMUstate()
+    ctl.set("learning", False)
+    ctl.set("explore_node", -1)
+    ctl.set("target_angle", 0.0)
+    arena = Slave(dist / KHEPERA_ARENA, name="eval", start={"seed": seed}).init()
+    hits = 0
+    for _ in range(500):
+        _sense(arena, ctl)
+        _act(ctl, arena)
+        hits += arena.get("collision")
+    arena.close()
+    ctl.fmu.setFMUstate(saved)
+    ctl.fmu.freeFMUstate(saved)
+    return hits
+
+
+def test_closed_loop_learns_to_avoid_and_matches_the_rust_simulator(dist, operant_cli):
+    """Fig 11 through two FMUs and fmpy: the section 5 protocol (each node in
+    turn until a collision or the time limit; the arena frees the robot), with
+    evaluations before and after 20 training collisions."""
+    seed, target = 1, 20
+    ctl = Slave(dist / KHEPERA_CTL, name="controller").init()
+    arena = Slave(dist / KHEPERA_ARENA, name="arena", start={"seed": seed, "free_after_collision": True}).init()
+    nodes = ctl.get("nodes")
+    limit = math.ceil(math.hypot(0.6, 0.6) / (0.04 * 0.1))
+    before = _evaluate(dist, ctl, seed * 1_000_003)
+    node, on, events, last = 0, 0, 0, False
+    while events < target:
+        ctl.set("explore_node", node)
+        col = _sense(arena, ctl)
+        _act(ctl, arena)
+        events += col and not last
+        last = col
+        if col:
+            node, on = (node + 1) % nodes, 0
+        else:
+            on += 1
+            if on >= limit:
+                node, on = (node + 1) % nodes, 0
+    after = _evaluate(dist, ctl, seed * 1_000_003 + target)
+    ctl.close()
+    arena.close()
+    assert before >= 10 * max(after, 1) or (before >= 400 and after == 0), (before, after)
+    rust = operant_cli("experiment", "learning-curve", "--trials", "1", "--seed", str(seed), "--all-sensors")
+    evals = [e["collision_steps"] for e in rust["trials"][0]]
+    assert (before, after) == (evals[0], evals[target // 5]), (before, after, evals)
+
+
+def _drive_controller(ctl, steps, k0):
+    out = []
+    for k in range(k0, k0 + steps):
+        near = (k % 30) / 30.0
+        ctl.set_reals(SENSORS, [1023 * near if i == (k // 30) % 8 else 0.0 for i in range(8)] + [400.0 - 50 * math.sin(k / 9 + i) for i in range(8)])
+        ctl.set("collision", k % 30 == 29)
+        ctl.step()
+        out.append(tuple(ctl.get_reals(["omega", "wheel_left", "wheel_right", "fear", "pleasure", "hunger"])) + (ctl.get("winner"),))
+    return out
+
+
+def test_serialized_state_restored_in_another_instance_gives_identical_outputs(dist):
+    a = Slave(dist / KHEPERA_CTL, name="a", start={"hunger_cycle": True}).init()
+    _drive_controller(a, 400, 0)
+    state = a.fmu.getFMUstate()
+    blob = a.fmu.serializeFMUstate(state)
+    a.fmu.freeFMUstate(state)
+    expected = _drive_controller(a, 600, 400)
+    a.close()
+    b = Slave(dist / KHEPERA_CTL, name="b").init()
+    restored = b.fmu.deSerializeFMUstate(blob)
+    b.fmu.setFMUstate(restored)
+    b.fmu.freeFMUstate(restored)
+    assert b.get("hunger_cycle") is True, "parameters travel with the state"
+    got = _drive_controller(b, 600, 400)
+    b.close()
+    assert got == expected
+    assert len({o[3] for o in expected}) > 100, "the fear drive varies: the comparison means something"
+
+
+def test_arena_state_round_trip_continues_bit_for_bit(dist):
+    a = Slave(dist / KHEPERA_ARENA, name="a", start={"seed": 5}).init()
+    def run(s, n):
+        rows = []
+        for k in range(n):
+            s.set_reals(["wheel_left", "wheel_right"], [0.04, 0.04 + 0.02 * math.sin(k / 7)])
+            s.step()
+            rows.append(tuple(s.get_reals(SENSORS + ["x", "y", "theta"])) + (s.get("collision"),))
+        return rows
+    run(a, 100)
+    st = a.fmu.getFMUstate()
+    blob = a.fmu.serializeFMUstate(st)
+    a.fmu.freeFMUstate(st)
+    expected = run(a, 300)
+    a.close()
+    b = Slave(dist / KHEPERA_ARENA, name="b").init()
+    b.fmu.setFMUstate(b.fmu.deSerializeFMUstate(blob))
+    assert run(b, 300) == expected
+    b.close()
+
+
+def test_bad_input_is_an_error_status_with_a_logged_message_and_reset_recovers(dist):
+    log = []
+    s = Slave(dist / KHEPERA_CTL, name="bad", log=log).init()
+    with pytest.raises(FMICallException) as e:
+        s.set("proximity[1]", float("nan"))
+    assert e.value.status == 3  # fmi2Error
+    assert any("proximity[1]" in m and "not finite" in m for _, _, m in log), log
+    with pytest.raises(FMICallException):
+        s.step()  # the instance is in the error state until reset
+    s.fmu.reset()
+    s.init()
+    s.set("proximity[1]", 500.0)
+    s.step()
+    with pytest.raises(FMICallException):
+        s.set("proximity[2]", -3.0)
+    assert any("outside its declared range" in m for _, _, m in log), log
+    s.fmu.reset()
+    with pytest.raises(FMICallException):
+        s.fmu.setReal([999_999], [1.0])
+    assert any("unknown value reference 999999" in m for _, _, m in log), log
+    s.fmu.reset()
+    with pytest.raises(FMICallException):
+        s.step()  # doStep before initialisation: an illegal call order
+    assert any("fmi2DoStep" in m and "not allowed" in m for _, _, m in log), log
+    s.fmu.reset()
+    s.init()
+    with pytest.raises(FMICallException):
+        s.set("nodes", 9)  # a fixed parameter after initialisation
+    with pytest.raises(FMICallException):
+        s.fmu.getDirectionalDerivative([0], [1], [1.0])
+    assert any("not supported" in m for _, _, m in log), log
+    s.close()
+
+
+def test_wrong_guid_fails_instantiation_cleanly(dist):
+    log = []
+    with pytest.raises(Exception, match="instantiate"):
+        Slave(dist / KHEPERA_CTL, name="wrong", guid="{00000000-0000-0000-0000-000000000000}", log=log)
+    assert any("fmuGUID" in m for _, _, m in log), log
+    # The process and other instances are unaffected.
+    ok = Slave(dist / KHEPERA_CTL, name="ok").init()
+    ok.step()
+    ok.close()
