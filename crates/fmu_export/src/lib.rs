@@ -17,6 +17,8 @@ pub mod arena;
 pub mod controller;
 pub mod instance;
 pub mod model;
+#[cfg(feature = "trivial")]
+pub mod trivial;
 pub mod types;
 pub mod vars;
 
@@ -30,10 +32,21 @@ pub fn descriptions() -> &'static [(Description, String)] {
         controller::descriptions()
             .into_iter()
             .chain(arena::descriptions())
+            .chain(extra())
             .map(|d| {
                 let g = d.guid();
                 (d, g)
             })
             .collect()
     })
+}
+
+#[cfg(feature = "trivial")]
+fn extra() -> Vec<Description> {
+    vec![trivial::description()]
+}
+
+#[cfg(not(feature = "trivial"))]
+fn extra() -> Vec<Description> {
+    Vec::new()
 }
