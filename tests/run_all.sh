@@ -12,8 +12,9 @@ if ! command -v cargo >/dev/null 2>&1; then
   exit 1
 fi
 
-# Debian packages some tests need (none yet): listed here, installed with apt.
-DEBS=()
+# Debian packages some tests need, installed with apt: libclang-dev for the
+# bindgen build of the `fmi` importer crate (crates/fmu_export/tests/import.rs).
+DEBS=(libclang-dev)
 if [ ${#DEBS[@]} -gt 0 ]; then
   missing=()
   for p in "${DEBS[@]}"; do dpkg -s "$p" >/dev/null 2>&1 || missing+=("$p"); done
@@ -29,6 +30,9 @@ cargo fmt --all -- --check
 log "cargo clippy --all-targets"
 cargo clippy --workspace --all-targets --quiet -- -D warnings
 
+log "cargo xtask fmu (dist/*.fmu, loaded by the importer tests)"
+cargo xtask fmu
+
 log "cargo test --workspace"
 cargo test --workspace --quiet
 
@@ -38,8 +42,6 @@ if ls tests/python/test_*.py >/dev/null 2>&1; then
   log "python venv (.venv) with tests/requirements.txt"
   [ -x .venv/bin/python ] || python3 -m venv .venv
   .venv/bin/python -m pip install --quiet --disable-pip-version-check -r tests/requirements.txt
-  log "cargo xtask fmu (the FMUs the Python tests load)"
-  cargo xtask fmu
   log "pytest tests/python"
   .venv/bin/python -m pytest -q tests/python
 fi

@@ -17,7 +17,15 @@ fn instance(id: &str) -> (operant_fmu::types::Fmi2Component, Vec<u32>, u32, Vec<
     let name = CString::new("bench").unwrap();
     // SAFETY: valid strings; no callbacks.
     let c = unsafe {
-        fmi2Instantiate(name.as_ptr(), Fmi2Type::CoSimulation, g.as_ptr(), std::ptr::null(), std::ptr::null(), 0, 0)
+        fmi2Instantiate(
+            name.as_ptr(),
+            Fmi2Type::CoSimulation,
+            g.as_ptr(),
+            std::ptr::null(),
+            std::ptr::null(),
+            0,
+            0,
+        )
     };
     assert!(!c.is_null());
     assert_eq!(fmi2EnterInitializationMode(c), Fmi2Status::Ok);
@@ -25,14 +33,24 @@ fn instance(id: &str) -> (operant_fmu::types::Fmi2Component, Vec<u32>, u32, Vec<
     let find = |n: &str| d.vars.iter().position(|v| v.name == n).unwrap() as u32;
     if id == "OperantTrivial" {
         let reals = (1..=17).map(|i| find(&format!("u[{i}]"))).collect();
-        (c, reals, find("b"), vec![find("sum"), find("steps"), find("flag")])
+        (
+            c,
+            reals,
+            find("b"),
+            vec![find("sum"), find("steps"), find("flag")],
+        )
     } else {
         let reals = (1..=8)
             .map(|i| find(&format!("proximity[{i}]")))
             .chain((1..=8).map(|i| find(&format!("light[{i}]"))))
             .chain([find("target_angle")])
             .collect();
-        (c, reals, find("collision"), vec![find("omega"), find("wheel_left"), find("wheel_right")])
+        (
+            c,
+            reals,
+            find("collision"),
+            vec![find("omega"), find("wheel_left"), find("wheel_right")],
+        )
     }
 }
 
@@ -48,7 +66,13 @@ fn bench(c: &mut Criterion) {
                 k += 1;
                 let near = (k % 40) as f64 / 40.0;
                 for (i, v) in vals.iter_mut().enumerate() {
-                    *v = if i == (k / 40) % 8 { 1023.0 * near } else if (8..16).contains(&i) { 450.0 } else { 0.0 };
+                    *v = if i == (k / 40) % 8 {
+                        1023.0 * near
+                    } else if (8..16).contains(&i) {
+                        450.0
+                    } else {
+                        0.0
+                    };
                 }
                 let col = i32::from(k % 40 == 39);
                 // SAFETY: arrays of the given lengths.
