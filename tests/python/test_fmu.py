@@ -208,3 +208,25 @@ def test_wrong_guid_fails_instantiation_cleanly(dist):
     ok = Slave(dist / KHEPERA_CTL, name="ok").init()
     ok.step()
     ok.close()
+
+
+def test_weights_learned_with_the_cli_are_the_controllers_start_state(operant_cli, tmp_path):
+    """`operant experiment weights --all-sensors` writes a controller snapshot;
+    `cargo xtask fmu --state` puts it in resources/; the FMU starts trained."""
+    import subprocess
+
+    from conftest import ROOT
+
+    operant_cli("experiment", "weights", "--all-sensors", "--trials", "1")
+    snap = ROOT / "target" / "pytest-out" / "controller_khepera.json"
+    assert snap.exists()
+    subprocess.run(
+        ["cargo", "xtask", "fmu", "--state", str(snap), "--out", str(tmp_path)], cwd=ROOT, check=True
+    )
+    fresh = Slave(tmp_path / KHEPERA_CTL, name="trained").init()
+    fresh.set_reals(["proximity[2]", "proximity[3]"], [900.0, 600.0])
+    for _ in range(10):
+        fresh.step()
+    assert fresh.get("fear") > 0.0, "the learned CS weights fire the fear drive at once"
+    assert fresh.get("omega") != 0.0, "and the learned map turns the robot"
+    fresh.close()

@@ -1,5 +1,5 @@
-//! `cargo xtask fmu [--state FILE]`: build the FMU library in release and pack
-//! one `dist/<modelIdentifier>.fmu` per model (modelDescription.xml,
+//! `cargo xtask fmu [--state FILE] [--out DIR]`: build the FMU library in release and pack
+//! one `<modelIdentifier>.fmu` per model into DIR (default `dist/`) (modelDescription.xml,
 //! binaries/linux64/<modelIdentifier>.so, documentation/index.html, and for
 //! the controllers, with `--state`, resources/start_state.json).
 //! `cargo xtask model-description`: rewrite `modelDescription/*.xml`.
@@ -52,7 +52,7 @@ fn write_model_descriptions() -> Result<(), String> {
     Ok(())
 }
 
-fn fmu(state: Option<PathBuf>) -> Result<(), String> {
+fn fmu(state: Option<PathBuf>, dist: PathBuf) -> Result<(), String> {
     let cargo = std::env::var("CARGO").unwrap_or_else(|_| "cargo".into());
     let ok = Command::new(cargo)
         .args(["build", "--profile", "fmu", "-p", "operant-fmu"])
@@ -69,7 +69,6 @@ fn fmu(state: Option<PathBuf>) -> Result<(), String> {
         Some(f) => Some(std::fs::read(f).map_err(|e| format!("{}: {e}", f.display()))?),
         None => None,
     };
-    let dist = root().join("dist");
     std::fs::create_dir_all(&dist).map_err(|e| e.to_string())?;
     for (d, guid) in operant_fmu::descriptions() {
         let id = d.header.model_identifier;
@@ -110,12 +109,16 @@ fn main() -> ExitCode {
     let args: Vec<String> = std::env::args().skip(1).collect();
     let r = match args.first().map(String::as_str) {
         Some("fmu") => {
-            let state = args
-                .iter()
-                .position(|a| a == "--state")
-                .and_then(|k| args.get(k + 1))
-                .map(PathBuf::from);
-            fmu(state)
+            let flag = |f: &str| {
+                args.iter()
+                    .position(|a| a == f)
+                    .and_then(|k| args.get(k + 1))
+                    .map(PathBuf::from)
+            };
+            fmu(
+                flag("--state"),
+                flag("--out").unwrap_or_else(|| root().join("dist")),
+            )
         }
         Some("model-description") => write_model_descriptions(),
         _ => Err(

@@ -60,8 +60,8 @@ pub struct Report {
     pub title: String,
     /// The experiment's JSON (documented in the README).
     pub json: serde_json::Value,
-    /// CSV tables: (file name, contents).
-    pub csv: Vec<(String, String)>,
+    /// Data files beside the JSON (CSV tables, saved controllers): (file name, contents).
+    pub data: Vec<(String, String)>,
     /// Figures.
     pub plots: Vec<Plot>,
     /// Claims beside the paper's.
@@ -75,7 +75,13 @@ pub fn write_atomic(path: &Path, bytes: &[u8]) -> Result<(), String> {
         "{}.tmp",
         path.extension().and_then(|e| e.to_str()).unwrap_or("")
     ));
-    std::fs::write(&tmp, bytes).map_err(|e| format!("{}: {e}", tmp.display()))?;
+    {
+        use std::io::Write;
+        let mut f = std::fs::File::create(&tmp).map_err(|e| format!("{}: {e}", tmp.display()))?;
+        f.write_all(bytes)
+            .and_then(|()| f.sync_all())
+            .map_err(|e| format!("{}: {e}", tmp.display()))?;
+    }
     std::fs::rename(&tmp, path).map_err(|e| format!("{}: {e}", path.display()))
 }
 
@@ -101,7 +107,7 @@ impl Report {
         let text = serde_json::to_string_pretty(&self.document()).map_err(|e| e.to_string())?;
         write_atomic(&json, text.as_bytes())?;
         files.push(json);
-        for (name, body) in &self.csv {
+        for (name, body) in &self.data {
             let p = dir.join(name);
             write_atomic(&p, body.as_bytes())?;
             files.push(p);
@@ -167,7 +173,7 @@ pub fn markdown(reports: &[Report], header: &str) -> String {
             ));
         }
         let files: Vec<String> = std::iter::once(format!("`{}.json`", r.name))
-            .chain(r.csv.iter().map(|(n, _)| format!("`{n}`")))
+            .chain(r.data.iter().map(|(n, _)| format!("`{n}`")))
             .collect();
         s.push_str(&format!("\nData: {}.\n", files.join(", ")));
     }

@@ -141,7 +141,7 @@ pub fn run(ctx: &Ctx) -> Report {
             "median_follow_distance_untrained": mf0,
             "trials": trials_json,
         }),
-        csv: vec![(
+        data: vec![(
             "approach.csv".into(),
             csv(
                 &[

@@ -88,7 +88,7 @@ pub fn run(ctx: &Ctx) -> Report {
             "trace": tr,
             "meals": meals,
         }),
-        csv: vec![
+        data: vec![
             (
                 "hunger_trace.csv".into(),
                 csv(&["t", "food_present", "hunger", "food", "eating"], rows),

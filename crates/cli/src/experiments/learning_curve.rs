@@ -152,7 +152,7 @@ pub fn run(ctx: &Ctx, robot: Robot) -> Report {
             "points": curve.points,
             "trials": curve.trials,
         }),
-        csv: vec![(
+        data: vec![(
             format!("{name}.csv"),
             csv(
                 &[

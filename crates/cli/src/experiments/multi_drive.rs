@@ -62,7 +62,7 @@ pub fn run(ctx: &Ctx) -> Report {
             "median_near_light_steps": near,
             "trials": runs,
         }),
-        csv: vec![(
+        data: vec![(
             "multi_drive.csv".into(),
             csv(
                 &["training_steps", "median_collision_steps", "median_near_light_steps"],

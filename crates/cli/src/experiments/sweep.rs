@@ -199,7 +199,7 @@ pub fn run(ctx: &Ctx) -> Report {
             "base_params": ctx.params,
             "rows": rows,
         }),
-        csv: vec![(
+        data: vec![(
             "sweep.csv".into(),
             csv(
                 &[

@@ -124,7 +124,7 @@ pub fn run(ctx: &Ctx) -> Report {
             "median_reached_untrained": mr0,
             "trials": summary,
         }),
-        csv: vec![(
+        data: vec![(
             "target.csv".into(),
             csv(
                 &[

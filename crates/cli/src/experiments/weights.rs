@@ -160,7 +160,11 @@ pub fn run(ctx: &Ctx, robot: Robot) -> Report {
             "drive_vs_distance_mm": drive,
             "drive_vs_distance_untrained_mm": drive0,
         }),
-        csv: vec![
+        data: vec![
+            (
+                format!("controller_{}.json", robot.name()),
+                serde_json::to_string_pretty(&trained.snapshot()).unwrap_or_default(),
+            ),
             (
                 format!("{name}.csv"),
                 csv(&["cs", "heading_deg", "node", "zm_fear"], rows),
