@@ -131,8 +131,20 @@ fn multi_drive_collisions_fall_and_light_reaching_rises_in_one_run() {
         .iter()
         .map(f)
         .collect();
+    let colls: Vec<f64> = v["median_training_collisions"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(f)
+        .collect();
     assert!(col[0] >= 400.0, "untrained {col:?}");
-    assert!(col.last().unwrap() * 10.0 <= col[0], "collisions {col:?}");
+    // Fig 11's bar, in the two-drive run: median <= 10 by <= 50 training collisions.
+    let by = (1..col.len()).find(|&i| col[i] <= 10.0);
+    assert!(
+        by.is_some_and(|i| colls[i] <= 50.0),
+        "collisions {col:?} at training collisions {colls:?}"
+    );
+    assert!(col.last().unwrap() * 10.0 <= col[0], "stays down: {col:?}");
     assert!(near.last().unwrap() > &near[0], "near light {near:?}");
 }
 

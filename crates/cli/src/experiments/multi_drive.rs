@@ -30,12 +30,34 @@ pub fn run(ctx: &Ctx) -> Report {
     let steps: Vec<f64> = (0..k).map(|i| runs[0][i].training_steps as f64).collect();
     let col: Vec<f64> = (0..k).map(|i| at(i, |c| c.collision_steps)).collect();
     let near: Vec<f64> = (0..k).map(|i| at(i, |c| c.near_light_steps)).collect();
+    let colls: Vec<f64> = (0..k)
+        .map(|i| at(i, |c| c.training_collisions as f64))
+        .collect();
+    // "Falls as above": Fig 11's bar, a median of at most 10 collision steps
+    // per 500 by at most 50 training collisions.
+    let by = (1..k).find(|&i| col[i] <= 10.0);
     let claims = vec![
         Claim::bar(
-            "collision steps per 500, before and after training (median of trials)",
+            "collision steps per 500 fall to at most 10 by 50 training collisions (median of trials)",
             "avoidance is learned alongside approach",
-            format!("{} -> {}", col[0], col[k - 1]),
-            col[0] >= 400.0 && col[k - 1] <= 10.0,
+            match by {
+                Some(i) => format!(
+                    "{} -> {} at {} training steps ({} training collisions)",
+                    col[0], col[i], steps[i], colls[i]
+                ),
+                None => format!("{} -> never at most 10", col[0]),
+            },
+            col[0] >= 400.0 && by.is_some_and(|i| colls[i] <= 50.0),
+        ),
+        Claim::info(
+            "collision steps per 500 at the end of the run",
+            "not reported",
+            format!(
+                "{} after {} training steps ({} training collisions)",
+                col[k - 1],
+                steps[k - 1],
+                colls[k - 1]
+            ),
         ),
         Claim::bar(
             "steps within 3 body radii of a light per 500, before and after",
@@ -60,6 +82,7 @@ pub fn run(ctx: &Ctx) -> Report {
             "checkpoints": CHECKPOINTS,
             "median_collision_steps": col,
             "median_near_light_steps": near,
+            "median_training_collisions": colls,
             "trials": runs,
         }),
         data: vec![(
