@@ -1,0 +1,218 @@
+//! `operant-zenoh`: serve controllers over zenoh, or run a simulated robot against them.
+
+use clap::{Parser, Subcommand};
+use operant_zenoh::net::{Options, serve};
+use operant_zenoh::robot::{Client, SimRobot};
+use operant_zenoh::service::{Config, preset};
+use std::path::PathBuf;
+use std::sync::Arc;
+use std::sync::atomic::{AtomicBool, Ordering};
+
+#[derive(Parser)]
+#[command(
+    name = "operant-zenoh",
+    version,
+    about = "The operant controller as an eclipse-zenoh service."
+)]
+struct Cli {
+    /// Key prefix.
+    #[arg(long, default_value = "operant", global = true)]
+    prefix: String,
+    /// zenoh JSON5 configuration file.
+    #[arg(long, global = true)]
+    config: Option<PathBuf>,
+    /// Endpoint to listen on, e.g. tcp/0.0.0.0:7447 (repeatable).
+    #[arg(long, global = true)]
+    listen: Vec<String>,
+    /// Endpoint to connect to: a peer or a zenohd router (repeatable).
+    #[arg(long, global = true)]
+    connect: Vec<String>,
+    #[command(subcommand)]
+    command: Option<Command>,
+}
+
+#[derive(Subcommand)]
+enum Command {
+    /// Serve a controller per robot (the default).
+    Serve {
+        /// Params file (TOML, or JSON by extension).
+        #[arg(long)]
+        params: Option<PathBuf>,
+        /// Layout for robots that declare none: khepera, khepera6, pioneer, or none.
+        #[arg(long, default_value = "khepera")]
+        layout: String,
+        /// Seconds without frames before a robot gets a stop command.
+        #[arg(long, default_value_t = 0.5)]
+        watchdog: f64,
+        /// Directory of learned states (<robot>.json), loaded on a robot's first frame.
+        #[arg(long)]
+        state_dir: Option<PathBuf>,
+        /// Seconds between saves (0: only on exit).
+        #[arg(long, default_value_t = 10.0)]
+        save_every: f64,
+    },
+    /// A simulated robot: train through the service, then evaluate (prints JSON).
+    SimRobot {
+        /// Robot id.
+        #[arg(long, default_value = "sim1")]
+        robot: String,
+        /// Body: khepera or pioneer (every sensor used, as the `khepera` preset).
+        #[arg(long, default_value = "khepera")]
+        body: String,
+        /// Scenario: a built-in name or a TOML file.
+        #[arg(long, default_value = "khepera_cluttered")]
+        scenario: String,
+        /// Seed of the start pose and noise.
+        #[arg(long, default_value_t = 1)]
+        seed: u64,
+        /// Training collisions (section 5's protocol).
+        #[arg(long, default_value_t = 50)]
+        train: usize,
+        /// Evaluation steps before and after training, learning off.
+        #[arg(long, default_value_t = 500)]
+        eval: usize,
+    },
+}
+
+fn run(cli: Cli) -> Result<(), String> {
+    let mut o = Options {
+        prefix: cli.prefix,
+        config_file: cli.config,
+        listen: cli.listen,
+        connect: cli.connect,
+        ..Options::default()
+    };
+    match cli.command.unwrap_or(Command::Serve {
+        params: None,
+        layout: "khepera".into(),
+        watchdog: 0.5,
+        state_dir: None,
+        save_every: 10.0,
+    }) {
+        Command::Serve {
+            params,
+            layout,
+            watchdog,
+            state_dir,
+            save_every,
+        } => {
+            let params = match params {
+                Some(f) => {
+                    let t =
+                        std::fs::read_to_string(&f).map_err(|e| format!("{}: {e}", f.display()))?;
+                    let p: operant_core::Params = if f.extension().is_some_and(|e| e == "json") {
+                        serde_json::from_str(&t).map_err(|e| format!("{}: {e}", f.display()))?
+                    } else {
+                        toml_params(&t).map_err(|e| format!("{}: {e}", f.display()))?
+                    };
+                    p.validate().map_err(|e| e.to_string())?;
+                    p
+                }
+                None => operant_core::Params::default(),
+            };
+            let default_layout = match layout.as_str() {
+                "none" => None,
+                name => Some(preset(name).ok_or_else(|| format!("unknown layout {name:?}"))?),
+            };
+            o.save_every = save_every;
+            let config = Config {
+                params,
+                default_layout,
+                watchdog,
+                state_dir,
+            };
+            let quit = Arc::new(AtomicBool::new(false));
+            let q = quit.clone();
+            ctrlc::set_handler(move || q.store(true, Ordering::Relaxed))
+                .map_err(|e| e.to_string())?;
+            let running = serve(&o, config)?;
+            eprintln!(
+                "operant-zenoh: serving {}/*/sense (Ctrl-C to stop)",
+                o.prefix
+            );
+            while !quit.load(Ordering::Relaxed) {
+                std::thread::sleep(std::time::Duration::from_millis(50));
+            }
+            let n = running.stop()?;
+            eprintln!("operant-zenoh: stopped, {n} state(s) saved");
+            Ok(())
+        }
+        Command::SimRobot {
+            robot,
+            body,
+            scenario,
+            seed,
+            train,
+            eval,
+        } => {
+            let b = {
+                let mut b = if body == "pioneer" {
+                    operant_sim::Body::pioneer()
+                } else {
+                    operant_sim::Body::khepera()
+                };
+                b.used_proximity = (0..b.proximity.len()).collect();
+                b.used_light = (0..b.light_sensors.len()).collect();
+                b
+            };
+            let sc = match operant_sim::Scenario::builtin(&scenario) {
+                Some(s) => s,
+                None => {
+                    let t = std::fs::read_to_string(&scenario)
+                        .map_err(|e| format!("{scenario}: {e}"))?;
+                    operant_sim::Scenario::from_toml(&t).map_err(|e| format!("{scenario}: {e}"))?
+                }
+            };
+            let mut c = Client::open(&o, &robot)?;
+            let mut sim = SimRobot::new(b, &sc, seed, operant_core::Params::default().nodes);
+            let r = evaluate_train_evaluate(&mut c, &mut sim, train, eval);
+            let _ = c.control("learn_on");
+            let (before, steps, after) = r?;
+            println!(
+                "{}",
+                serde_json::json!({"robot": robot, "before": before, "training_steps": steps, "training_collisions": train, "after": after})
+            );
+            Ok(())
+        }
+    }
+}
+
+fn evaluate_train_evaluate(
+    c: &mut Client,
+    sim: &mut SimRobot,
+    train: usize,
+    eval: usize,
+) -> Result<(usize, usize, usize), String> {
+    c.exchange(operant_zenoh::messages::Sense {
+        seq: 0,
+        time: 0.0,
+        proximity: vec![0.0; sim.world.body.used_proximity.len()],
+        light: vec![500.0; sim.world.body.used_light.len()],
+        collision: false,
+        target_angle: 0.0,
+        explore_node: None,
+        layout: None,
+    })?;
+    c.control("learn_off")?;
+    let before = sim.run(c, eval)?;
+    c.control("learn_on")?;
+    let steps = sim.train(c, train)?;
+    c.control("learn_off")?;
+    let after = sim.run(c, eval)?;
+    Ok((before, steps, after))
+}
+
+/// Params from TOML.
+fn toml_params(text: &str) -> Result<operant_core::Params, String> {
+    toml::from_str(text).map_err(|e| e.to_string())
+}
+
+fn main() -> std::process::ExitCode {
+    match run(Cli::parse()) {
+        Ok(()) => std::process::ExitCode::SUCCESS,
+        Err(e) => {
+            eprintln!("operant-zenoh: {e}");
+            std::process::ExitCode::FAILURE
+        }
+    }
+}

@@ -1,0 +1,287 @@
+//! The zenoh shell around `Service`: one subscriber for every robot's
+//! `sense`, queryables for `state`, `params` and `control`, liveliness tokens,
+//! and a timer thread for the watchdog, `status` and periodic saves. Sync
+//! zenoh API (`Wait`), a FIFO channel and a worker thread per declaration.
+
+use crate::keys::Keys;
+use crate::messages::Cmd;
+use crate::service::{Answer, Config, Service};
+use std::collections::BTreeMap;
+use std::path::PathBuf;
+use std::sync::atomic::{AtomicBool, Ordering};
+use std::sync::{Arc, Mutex};
+use std::thread::JoinHandle;
+use std::time::{Duration, Instant};
+use zenoh::Wait;
+use zenoh::bytes::Encoding;
+use zenoh::key_expr::KeyExpr;
+use zenoh::qos::CongestionControl;
+
+/// Where and how the service runs on zenoh.
+#[derive(Debug, Clone)]
+pub struct Options {
+    /// Key prefix.
+    pub prefix: String,
+    /// A zenoh JSON5 configuration file.
+    pub config_file: Option<PathBuf>,
+    /// Endpoints to listen on (e.g. `tcp/127.0.0.1:7447`).
+    pub listen: Vec<String>,
+    /// Endpoints to connect to (a peer or a zenohd router).
+    pub connect: Vec<String>,
+    /// Seconds between saves of every robot's state (0: only on exit).
+    pub save_every: f64,
+}
+
+impl Default for Options {
+    fn default() -> Self {
+        Self {
+            prefix: "operant".into(),
+            config_file: None,
+            listen: Vec::new(),
+            connect: Vec::new(),
+            save_every: 10.0,
+        }
+    }
+}
+
+/// The zenoh configuration for `o`: the file if given, then the endpoints.
+/// With explicit endpoints, multicast scouting is switched off (it often
+/// fails in containers, and explicit endpoints make it unnecessary).
+pub fn zenoh_config(o: &Options) -> Result<zenoh::Config, String> {
+    let mut c = match &o.config_file {
+        Some(f) => zenoh::Config::from_file(f).map_err(|e| format!("{}: {e}", f.display()))?,
+        None => zenoh::Config::default(),
+    };
+    let json = |v: &[String]| serde_json::to_string(v).unwrap_or_default();
+    if !o.listen.is_empty() {
+        c.insert_json5("listen/endpoints", &json(&o.listen))
+            .map_err(|e| format!("--listen: {e}"))?;
+    }
+    if !o.connect.is_empty() {
+        c.insert_json5("connect/endpoints", &json(&o.connect))
+            .map_err(|e| format!("--connect: {e}"))?;
+    }
+    if !o.listen.is_empty() || !o.connect.is_empty() {
+        c.insert_json5("scouting/multicast/enabled", "false")
+            .map_err(|e| e.to_string())?;
+    }
+    Ok(c)
+}
+
+/// A running service; `stop` (or dropping it) saves every state and ends it.
+pub struct Running {
+    stop: Arc<AtomicBool>,
+    threads: Vec<JoinHandle<()>>,
+    /// The service's state, shared with the workers.
+    pub service: Arc<Mutex<Service>>,
+    session: zenoh::Session,
+}
+
+fn put(session: &zenoh::Session, key: &str, value: &impl serde::Serialize) {
+    if let Ok(bytes) = serde_json::to_vec(value) {
+        let _ = session
+            .put(key, bytes)
+            .encoding(Encoding::APPLICATION_JSON)
+            .congestion_control(CongestionControl::Block)
+            .express(true)
+            .wait();
+    }
+}
+
+/// Open a session and serve.
+pub fn serve(o: &Options, config: Config) -> Result<Running, String> {
+    let session = zenoh::open(zenoh_config(o)?)
+        .wait()
+        .map_err(|e| format!("zenoh: {e}"))?;
+    let keys = Keys::new(&o.prefix);
+    let service = Arc::new(Mutex::new(Service::new(config)));
+    let stop = Arc::new(AtomicBool::new(false));
+    let t0 = Instant::now();
+    let mut threads = Vec::new();
+    let service_token = session
+        .liveliness()
+        .declare_token(keys.service_alive())
+        .wait()
+        .map_err(|e| e.to_string())?;
+
+    // Frames in, commands out.
+    let sub = session
+        .declare_subscriber(keys.all("sense"))
+        .wait()
+        .map_err(|e| e.to_string())?;
+    {
+        let (s, k, svc, stop) = (session.clone(), keys.clone(), service.clone(), stop.clone());
+        threads.push(std::thread::spawn(move || {
+            let mut tokens = BTreeMap::new();
+            let _keep = service_token;
+            while !stop.load(Ordering::Relaxed) {
+                let Ok(Some(sample)) = sub.recv_timeout(Duration::from_millis(50)) else {
+                    continue;
+                };
+                let key = sample.key_expr().as_str().to_string();
+                let Some(robot) = k.robot_of(&key, "sense") else {
+                    continue;
+                };
+                let bytes = sample.payload().to_bytes();
+                let now = t0.elapsed().as_secs_f64();
+                let answer = svc.lock().map(|mut g| g.on_sense(robot, &bytes, now));
+                match answer {
+                    Ok(Answer::Cmd(c)) => put(&s, &k.key(robot, "cmd"), &c),
+                    Ok(Answer::Error(e)) => put(&s, &k.key(robot, "error"), &e),
+                    Err(_) => continue,
+                }
+                let known = svc
+                    .lock()
+                    .map(|g| g.robots.contains_key(robot))
+                    .unwrap_or(false);
+                if known
+                    && !tokens.contains_key(robot)
+                    && let Ok(t) = s.liveliness().declare_token(k.key(robot, "alive")).wait()
+                {
+                    tokens.insert(robot.to_string(), t);
+                }
+            }
+        }));
+    }
+
+    // Queryables: state, params, control.
+    for leaf in ["state", "params", "control"] {
+        let q = session
+            .declare_queryable(keys.all(leaf))
+            .wait()
+            .map_err(|e| e.to_string())?;
+        let (k, svc, stop) = (keys.clone(), service.clone(), stop.clone());
+        threads.push(std::thread::spawn(move || {
+            while !stop.load(Ordering::Relaxed) {
+                let Ok(Some(query)) = q.recv_timeout(Duration::from_millis(50)) else {
+                    continue;
+                };
+                let op = query
+                    .parameters()
+                    .get("op")
+                    .map(str::to_string)
+                    .or_else(|| {
+                        query.payload().map(|p| {
+                            let b = p.to_bytes();
+                            serde_json::from_slice::<serde_json::Value>(&b)
+                                .ok()
+                                .and_then(|v| v.get("op").and_then(|o| o.as_str()).map(str::to_string))
+                                .unwrap_or_else(|| String::from_utf8_lossy(&b).trim().to_string())
+                        })
+                    });
+                let Ok(mut g) = svc.lock() else { continue };
+                let ids: Vec<String> = g.robots.keys().cloned().collect();
+                let mut answered = false;
+                for id in ids {
+                    let Ok(rk) = KeyExpr::try_from(k.key(&id, leaf)) else { continue };
+                    if !query.key_expr().intersects(&rk) {
+                        continue;
+                    }
+                    answered = true;
+                    let reply: Result<serde_json::Value, String> = match leaf {
+                        "state" => serde_json::to_value(g.robots[&id].ctl.snapshot()).map_err(|e| e.to_string()),
+                        "params" => serde_json::to_value(g.robots[&id].ctl.params()).map_err(|e| e.to_string()),
+                        _ => match op.as_deref() {
+                            Some(op) => g.control(&id, op).map(|m| serde_json::json!({"robot": id, "result": m})),
+                            None => Err("control needs an operation: ?op=learn_on|learn_off|reset|save|load".into()),
+                        },
+                    };
+                    let _ = match reply {
+                        Ok(v) => query
+                            .reply(rk.clone(), serde_json::to_vec(&v).unwrap_or_default())
+                            .encoding(Encoding::APPLICATION_JSON)
+                            .wait(),
+                        Err(e) => query
+                            .reply_err(serde_json::to_vec(&serde_json::json!({"robot": id, "error": e})).unwrap_or_default())
+                            .encoding(Encoding::APPLICATION_JSON)
+                            .wait(),
+                    };
+                }
+                if !answered {
+                    let _ = query
+                        .reply_err(
+                            serde_json::to_vec(&serde_json::json!({"error": format!("no robot matches {}", query.key_expr())}))
+                                .unwrap_or_default(),
+                        )
+                        .encoding(Encoding::APPLICATION_JSON)
+                        .wait();
+                }
+            }
+        }));
+    }
+
+    // Watchdog, status and saves.
+    {
+        let (s, k, svc, stop, every) = (
+            session.clone(),
+            keys.clone(),
+            service.clone(),
+            stop.clone(),
+            o.save_every,
+        );
+        threads.push(std::thread::spawn(move || {
+            let (mut last_status, mut last_save) = (0.0, 0.0);
+            while !stop.load(Ordering::Relaxed) {
+                std::thread::sleep(Duration::from_millis(20));
+                let now = t0.elapsed().as_secs_f64();
+                let Ok(mut g) = svc.lock() else { continue };
+                for (id, c) in g.watchdog(now) {
+                    put(&s, &k.key(&id, "cmd"), &c);
+                }
+                if now - last_status >= 1.0 {
+                    last_status = now;
+                    let ids: Vec<String> = g.robots.keys().cloned().collect();
+                    for id in ids {
+                        if let Some(st) = g.status(&id, now) {
+                            put(&s, &k.key(&id, "status"), &st);
+                        }
+                    }
+                }
+                if every > 0.0 && now - last_save >= every {
+                    last_save = now;
+                    if let Err(e) = g.save_all() {
+                        eprintln!("operant-zenoh: saving states: {e}");
+                    }
+                }
+            }
+        }));
+    }
+    Ok(Running {
+        stop,
+        threads,
+        service,
+        session,
+    })
+}
+
+impl Running {
+    /// Stop the workers, save every robot's state, close the session.
+    pub fn stop(mut self) -> Result<usize, String> {
+        self.halt()
+    }
+
+    fn halt(&mut self) -> Result<usize, String> {
+        self.stop.store(true, Ordering::Relaxed);
+        for t in self.threads.drain(..) {
+            let _ = t.join();
+        }
+        let n = self.service.lock().map_err(|_| "poisoned")?.save_all()?;
+        let _ = self.session.close().wait();
+        Ok(n)
+    }
+}
+
+impl Drop for Running {
+    fn drop(&mut self) {
+        if !self.threads.is_empty() {
+            let _ = self.halt();
+        }
+    }
+}
+
+/// A stop command for every known robot (used on the way out).
+pub fn stop_all(session: &zenoh::Session, keys: &Keys, robots: &[String]) {
+    for r in robots {
+        put(session, &keys.key(r, "cmd"), &Cmd::stop(0));
+    }
+}

@@ -1,0 +1,176 @@
+//! A simulated robot on the far side of zenoh (`operant-zenoh sim-robot`):
+//! it publishes its frames, obeys the commands that answer them (matched by
+//! `seq`), and can run section 5's training and a Fig 11 evaluation, so the
+//! whole learning loop runs distributed.
+
+use crate::keys::Keys;
+use crate::messages::{Cmd, Sense};
+use crate::net::{Options, zenoh_config};
+use operant_sim::training::diagonal_steps;
+use operant_sim::{Body, Scenario, World};
+use std::time::Duration;
+use zenoh::Wait;
+use zenoh::bytes::Encoding;
+use zenoh::handlers::FifoChannelHandler;
+use zenoh::qos::CongestionControl;
+use zenoh::sample::Sample;
+
+/// One robot's connection to the service.
+pub struct Client {
+    session: zenoh::Session,
+    keys: Keys,
+    /// The robot id.
+    pub robot: String,
+    cmds: zenoh::pubsub::Subscriber<FifoChannelHandler<Sample>>,
+    seq: u64,
+    /// How long to wait for a command.
+    pub timeout: Duration,
+}
+
+impl Client {
+    /// Connect as `robot`.
+    pub fn open(o: &Options, robot: &str) -> Result<Self, String> {
+        let session = zenoh::open(zenoh_config(o)?)
+            .wait()
+            .map_err(|e| format!("zenoh: {e}"))?;
+        let keys = Keys::new(&o.prefix);
+        let cmds = session
+            .declare_subscriber(keys.key(robot, "cmd"))
+            .wait()
+            .map_err(|e| e.to_string())?;
+        Ok(Self {
+            session,
+            keys,
+            robot: robot.into(),
+            cmds,
+            seq: 0,
+            timeout: Duration::from_secs(5),
+        })
+    }
+
+    /// Publish a frame (its `seq` is set here) and wait for the command that answers it.
+    pub fn exchange(&mut self, mut sense: Sense) -> Result<Cmd, String> {
+        self.seq += 1;
+        sense.seq = self.seq;
+        let bytes = serde_json::to_vec(&sense).map_err(|e| e.to_string())?;
+        self.session
+            .put(self.keys.key(&self.robot, "sense"), bytes)
+            .encoding(Encoding::APPLICATION_JSON)
+            .congestion_control(CongestionControl::Block)
+            .express(true)
+            .wait()
+            .map_err(|e| e.to_string())?;
+        let deadline = std::time::Instant::now() + self.timeout;
+        loop {
+            let left = deadline.saturating_duration_since(std::time::Instant::now());
+            if left.is_zero() {
+                return Err(format!(
+                    "no command for seq {} within {:?}",
+                    self.seq, self.timeout
+                ));
+            }
+            if let Ok(Some(s)) = self.cmds.recv_timeout(left) {
+                let c: Cmd =
+                    serde_json::from_slice(&s.payload().to_bytes()).map_err(|e| e.to_string())?;
+                if c.seq == self.seq {
+                    return Ok(c);
+                }
+            }
+        }
+    }
+
+    /// A `control` operation (`learn_on`, `learn_off`, `reset`, `save`, `load`).
+    pub fn control(&self, op: &str) -> Result<String, String> {
+        let replies = self
+            .session
+            .get(format!("{}?op={op}", self.keys.key(&self.robot, "control")))
+            .wait()
+            .map_err(|e| e.to_string())?;
+        match replies.recv_timeout(self.timeout) {
+            Ok(Some(r)) => match r.result() {
+                Ok(s) => Ok(String::from_utf8_lossy(&s.payload().to_bytes()).into_owned()),
+                Err(e) => Err(String::from_utf8_lossy(&e.payload().to_bytes()).into_owned()),
+            },
+            _ => Err(format!("no reply to control {op}")),
+        }
+    }
+}
+
+/// A simulated robot and the protocol state of section 5.
+pub struct SimRobot {
+    /// The world.
+    pub world: World,
+    collided: bool,
+    frame: operant_core::SensorFrame,
+    time_limit: usize,
+    nodes: usize,
+}
+
+impl SimRobot {
+    /// A robot of `body` in `scenario`, start pose and noise from `seed`.
+    pub fn new(body: Body, scenario: &Scenario, seed: u64, nodes: usize) -> Self {
+        let time_limit = diagonal_steps(&body, scenario);
+        Self {
+            world: World::new(body, scenario, seed),
+            collided: false,
+            frame: Default::default(),
+            time_limit,
+            nodes,
+        }
+    }
+
+    fn sense(&mut self, explore_node: Option<usize>) -> Sense {
+        self.world.sense(&mut self.frame);
+        self.frame.collision = self.collided || self.world.at_minimum_range(&self.frame);
+        Sense {
+            seq: 0,
+            time: self.world.time,
+            proximity: self.frame.proximity.clone(),
+            light: self.frame.light.clone(),
+            collision: self.frame.collision,
+            target_angle: 0.0,
+            explore_node,
+            layout: None,
+        }
+    }
+
+    /// Train through the service until `events` collision onsets.
+    pub fn train(&mut self, c: &mut Client, events: usize) -> Result<usize, String> {
+        let (mut node, mut on, mut n, mut last, mut steps) =
+            (0usize, 0usize, 0usize, false, 0usize);
+        while n < events {
+            let s = self.sense(Some(node));
+            let col = s.collision;
+            let cmd = c.exchange(s)?;
+            steps += 1;
+            n += usize::from(col && !last);
+            last = col;
+            if col {
+                self.world.free();
+                self.collided = false;
+                node = (node + 1) % self.nodes;
+                on = 0;
+            } else {
+                self.collided = self.world.drive(cmd.wheel_left, cmd.wheel_right);
+                on += 1;
+                if on >= self.time_limit {
+                    node = (node + 1) % self.nodes;
+                    on = 0;
+                }
+            }
+        }
+        Ok(steps)
+    }
+
+    /// Drive on the service's commands for `steps` steps; collision steps.
+    pub fn run(&mut self, c: &mut Client, steps: usize) -> Result<usize, String> {
+        let mut hits = 0;
+        for _ in 0..steps {
+            let s = self.sense(None);
+            let cmd = c.exchange(s)?;
+            self.collided = self.world.drive(cmd.wheel_left, cmd.wheel_right);
+            hits += usize::from(self.collided);
+        }
+        Ok(hits)
+    }
+}

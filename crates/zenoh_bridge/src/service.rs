@@ -1,0 +1,295 @@
+//! The service without the network: robots by id, each with its controller,
+//! counters and watchdog; every input is bytes and the time, every output a
+//! message to publish. The zenoh layer (`net`) is a thin shell around this.
+
+use crate::messages::{Cmd, ErrorMsg, LayoutDecl, Sense, Status};
+use operant_core::{Controller, Params, SensorLayout, Snapshot, Wheels};
+use std::collections::BTreeMap;
+use std::path::{Path, PathBuf};
+
+/// How the service runs.
+#[derive(Debug, Clone)]
+pub struct Config {
+    /// Params for new robots.
+    pub params: Params,
+    /// Layout for robots that declare none (None: they must declare one).
+    pub default_layout: Option<(SensorLayout, Wheels)>,
+    /// Frames stop for longer than this (s): one stop command, marked stale.
+    pub watchdog: f64,
+    /// Where learned states live (`<dir>/<robot>.json`), if anywhere.
+    pub state_dir: Option<PathBuf>,
+}
+
+impl Default for Config {
+    fn default() -> Self {
+        Self {
+            params: Params::default(),
+            default_layout: Some(preset("khepera").expect("preset")),
+            watchdog: 0.5,
+            state_dir: None,
+        }
+    }
+}
+
+/// A layout preset: `khepera` (8 IR + 8 light, as the FMUs), `khepera6` (the
+/// paper's six front sensors, as `operant reproduce`), `pioneer` (7 sonars).
+pub fn preset(name: &str) -> Option<(SensorLayout, Wheels)> {
+    let mut b = match name {
+        "khepera" | "khepera6" => operant_sim::Body::khepera(),
+        "pioneer" => operant_sim::Body::pioneer(),
+        _ => return None,
+    };
+    if name == "khepera" {
+        b.used_proximity = (0..b.proximity.len()).collect();
+        b.used_light = (0..b.light_sensors.len()).collect();
+    }
+    Some(b.layout())
+}
+
+/// One robot.
+pub struct Robot {
+    /// Its controller.
+    pub ctl: Controller,
+    frames: u64,
+    malformed: u64,
+    collisions: u64,
+    last_seq: u64,
+    last_frame: f64,
+    stale: bool,
+}
+
+/// What a frame produced.
+#[derive(Debug, Clone, PartialEq)]
+pub enum Answer {
+    /// Publish on `cmd`.
+    Cmd(Cmd),
+    /// Publish on `error`.
+    Error(ErrorMsg),
+}
+
+/// The service's state.
+pub struct Service {
+    /// Its configuration.
+    pub config: Config,
+    /// Robots by id.
+    pub robots: BTreeMap<String, Robot>,
+}
+
+impl Service {
+    /// A service with no robots yet (states in `state_dir` load on first frame).
+    pub fn new(config: Config) -> Self {
+        Self {
+            config,
+            robots: BTreeMap::new(),
+        }
+    }
+
+    fn state_file(&self, robot: &str) -> Option<PathBuf> {
+        self.config
+            .state_dir
+            .as_ref()
+            .map(|d| d.join(format!("{robot}.json")))
+    }
+
+    fn make_robot(&self, id: &str, decl: Option<&LayoutDecl>) -> Result<Robot, String> {
+        let saved = match self.state_file(id) {
+            Some(f) if f.exists() => Some(load(&f)?),
+            _ => None,
+        };
+        let ctl = match (saved, decl) {
+            (Some(s), _) => Controller::from_snapshot(s).map_err(|e| e.to_string())?,
+            (None, Some(LayoutDecl::Preset(name))) => {
+                let (l, w) = preset(name).ok_or_else(|| {
+                    format!("unknown layout preset {name:?} (khepera, khepera6, pioneer)")
+                })?;
+                Controller::new(self.config.params.clone(), l, w).map_err(|e| e.to_string())?
+            }
+            (None, Some(LayoutDecl::Full { layout, wheels })) => {
+                Controller::new(self.config.params.clone(), layout.clone(), *wheels)
+                    .map_err(|e| e.to_string())?
+            }
+            (None, None) => {
+                let (l, w) = self.config.default_layout.clone().ok_or(
+                    "no layout configured: declare one in the first frame (\"layout\": \"khepera\")",
+                )?;
+                Controller::new(self.config.params.clone(), l, w).map_err(|e| e.to_string())?
+            }
+        };
+        Ok(Robot {
+            ctl,
+            frames: 0,
+            malformed: 0,
+            collisions: 0,
+            last_seq: 0,
+            last_frame: f64::NAN,
+            stale: false,
+        })
+    }
+
+    /// A frame for `robot` at time `now` (s): a command, or an error saying why not.
+    pub fn on_sense(&mut self, robot: &str, bytes: &[u8], now: f64) -> Answer {
+        let parsed: Result<Sense, String> =
+            serde_json::from_slice(bytes).map_err(|e| format!("not a sense frame: {e}"));
+        if !self.robots.contains_key(robot) {
+            let decl = parsed.as_ref().ok().and_then(|s| s.layout.clone());
+            match self.make_robot(robot, decl.as_ref()) {
+                Ok(r) => {
+                    self.robots.insert(robot.to_string(), r);
+                }
+                Err(e) => {
+                    return Answer::Error(ErrorMsg {
+                        seq: parsed.ok().map(|s| s.seq),
+                        error: e,
+                    });
+                }
+            }
+        }
+        let r = self.robots.get_mut(robot).expect("inserted above");
+        let s = match parsed {
+            Ok(s) => s,
+            Err(e) => {
+                r.malformed += 1;
+                return Answer::Error(ErrorMsg {
+                    seq: None,
+                    error: e,
+                });
+            }
+        };
+        let mut frame = s.frame();
+        if let Some(k) = s.explore_node {
+            if k >= r.ctl.params().nodes {
+                r.malformed += 1;
+                return Answer::Error(ErrorMsg {
+                    seq: Some(s.seq),
+                    error: format!(
+                        "explore_node {k}: the map has {} nodes",
+                        r.ctl.params().nodes
+                    ),
+                });
+            }
+            frame.target_angle = r.ctl.target_angle_for_node(k);
+        }
+        match r.ctl.step(&frame) {
+            Ok(mut c) => {
+                if let Some(k) = s.explore_node {
+                    let w = r.ctl.geometry().eq10_angular_velocity(k);
+                    (c.wheel_left, c.wheel_right) =
+                        r.ctl.wheels().decompose(r.ctl.wheels().cruise_speed, w);
+                }
+                r.frames += 1;
+                r.collisions += u64::from(r.ctl.diagnostics().collision_ucs);
+                r.last_seq = s.seq;
+                r.last_frame = now;
+                r.stale = false;
+                Answer::Cmd(Cmd::from_core(s.seq, &c))
+            }
+            Err(e) => {
+                r.malformed += 1;
+                Answer::Error(ErrorMsg {
+                    seq: Some(s.seq),
+                    error: e.to_string(),
+                })
+            }
+        }
+    }
+
+    /// Robots whose frames stopped for longer than the watchdog timeout: one
+    /// stop command each, and they are marked stale until their next frame.
+    pub fn watchdog(&mut self, now: f64) -> Vec<(String, Cmd)> {
+        let t = self.config.watchdog;
+        self.robots
+            .iter_mut()
+            .filter(|(_, r)| !r.stale && r.last_frame.is_finite() && now - r.last_frame > t)
+            .map(|(id, r)| {
+                r.stale = true;
+                (id.clone(), Cmd::stop(r.last_seq))
+            })
+            .collect()
+    }
+
+    /// A robot's status.
+    pub fn status(&self, robot: &str, now: f64) -> Option<Status> {
+        self.robots.get(robot).map(|r| Status {
+            robot: robot.into(),
+            frames: r.frames,
+            malformed: r.malformed,
+            collisions: r.collisions,
+            learning: r.ctl.learning(),
+            last_frame_age: if r.last_frame.is_finite() {
+                now - r.last_frame
+            } else {
+                -1.0
+            },
+            stale: r.stale,
+        })
+    }
+
+    /// `control` operations: `learn_on`, `learn_off`, `reset`, `save`, `load`.
+    pub fn control(&mut self, robot: &str, op: &str) -> Result<String, String> {
+        let file = self.state_file(robot);
+        let r = self
+            .robots
+            .get_mut(robot)
+            .ok_or_else(|| format!("no robot {robot:?} (it appears with its first frame)"))?;
+        match op {
+            "learn_on" | "learn on" => r.ctl.set_learning(true),
+            "learn_off" | "learn off" => r.ctl.set_learning(false),
+            "reset" => r.ctl.reset(),
+            "save" => {
+                let f = file.ok_or("no --state-dir: nowhere to save")?;
+                save(&f, &r.ctl.snapshot())?;
+                return Ok(format!("saved {}", f.display()));
+            }
+            "load" => {
+                let f = file.ok_or("no --state-dir: nowhere to load from")?;
+                let learning = r.ctl.learning();
+                let mut c = Controller::from_snapshot(load(&f)?).map_err(|e| e.to_string())?;
+                c.set_learning(learning);
+                r.ctl = c;
+            }
+            other => {
+                return Err(format!(
+                    "unknown operation {other:?} (learn_on, learn_off, reset, save, load)"
+                ));
+            }
+        }
+        Ok(format!("{op}: ok"))
+    }
+
+    /// Save every robot's state (when a state directory is set).
+    pub fn save_all(&self) -> Result<usize, String> {
+        let mut n = 0;
+        for (id, r) in &self.robots {
+            if let Some(f) = self.state_file(id) {
+                save(&f, &r.ctl.snapshot())?;
+                n += 1;
+            }
+        }
+        Ok(n)
+    }
+}
+
+/// Write a snapshot atomically: a temporary file, fsync, rename, fsync of the
+/// directory; a crash at any moment leaves the old file or the new one.
+pub fn save(path: &Path, s: &Snapshot) -> Result<(), String> {
+    use std::io::Write;
+    let dir = path.parent().unwrap_or(Path::new("."));
+    std::fs::create_dir_all(dir).map_err(|e| format!("{}: {e}", dir.display()))?;
+    let tmp = path.with_extension("json.tmp");
+    let text = serde_json::to_vec(s).map_err(|e| e.to_string())?;
+    let mut f = std::fs::File::create(&tmp).map_err(|e| format!("{}: {e}", tmp.display()))?;
+    f.write_all(&text)
+        .and_then(|()| f.sync_all())
+        .map_err(|e| format!("{}: {e}", tmp.display()))?;
+    std::fs::rename(&tmp, path).map_err(|e| format!("{}: {e}", path.display()))?;
+    if let Ok(d) = std::fs::File::open(dir) {
+        let _ = d.sync_all();
+    }
+    Ok(())
+}
+
+/// Read a snapshot.
+pub fn load(path: &Path) -> Result<Snapshot, String> {
+    let text = std::fs::read(path).map_err(|e| format!("{}: {e}", path.display()))?;
+    serde_json::from_slice(&text).map_err(|e| format!("{}: {e}", path.display()))
+}

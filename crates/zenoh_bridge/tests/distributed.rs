@@ -1,0 +1,57 @@
+//! The whole loop over zenoh on loopback: a simulated Khepera learns to avoid
+//! obstacles through the service (Fig 11's bar, through the network).
+
+use operant_zenoh::net::{Options, serve};
+use operant_zenoh::robot::{Client, SimRobot};
+use operant_zenoh::service::Config;
+
+fn free_port() -> u16 {
+    std::net::TcpListener::bind("127.0.0.1:0")
+        .unwrap()
+        .local_addr()
+        .unwrap()
+        .port()
+}
+
+#[test]
+fn a_sim_robot_learns_to_avoid_obstacles_through_the_service() {
+    let port = free_port();
+    let server = Options {
+        listen: vec![format!("tcp/127.0.0.1:{port}")],
+        save_every: 0.0,
+        ..Options::default()
+    };
+    let running = serve(&server, Config::default()).unwrap();
+    let client_opts = Options {
+        connect: vec![format!("tcp/127.0.0.1:{port}")],
+        ..Options::default()
+    };
+    let mut body = operant_sim::Body::khepera();
+    body.used_proximity = (0..8).collect();
+    body.used_light = (0..8).collect();
+    let sc = operant_sim::Scenario::builtin("khepera_cluttered").unwrap();
+    let mut c = Client::open(&client_opts, "k1").unwrap();
+    // Subscriptions take a moment to reach the other side.
+    let mut sim = SimRobot::new(body, &sc, 1, operant_core::Params::default().nodes);
+    let mut ready = false;
+    for _ in 0..50 {
+        c.timeout = std::time::Duration::from_millis(200);
+        if sim.run(&mut c, 1).is_ok() {
+            ready = true;
+            break;
+        }
+    }
+    assert!(ready, "the service answered");
+    c.timeout = std::time::Duration::from_secs(5);
+    c.control("learn_off").unwrap();
+    let before = sim.run(&mut c, 500).unwrap();
+    c.control("learn_on").unwrap();
+    sim.train(&mut c, 50).unwrap();
+    c.control("learn_off").unwrap();
+    let after = sim.run(&mut c, 500).unwrap();
+    assert!(before >= 400, "untrained: {before} collision steps of 500");
+    assert!(after <= 10, "after 50 training collisions: {after} of 500");
+    let st = running.service.lock().unwrap().status("k1", 0.0).unwrap();
+    assert!(st.collisions >= 50 && st.malformed == 0, "{st:?}");
+    running.stop().unwrap();
+}

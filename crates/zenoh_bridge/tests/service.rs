@@ -1,0 +1,146 @@
+//! The service without the network: frames, bad input, watchdog, control, persistence.
+
+use operant_zenoh::messages::Sense;
+use operant_zenoh::service::{Answer, Config, Service};
+
+fn frame(seq: u64, collision: bool) -> Vec<u8> {
+    serde_json::to_vec(&Sense {
+        seq,
+        time: 0.0,
+        proximity: vec![0.0, 900.0, 700.0, 0.0, 0.0, 0.0, 0.0, 0.0],
+        light: vec![500.0; 8],
+        collision,
+        target_angle: 0.3,
+        explore_node: None,
+        layout: None,
+    })
+    .unwrap()
+}
+
+fn error_of(a: Answer) -> String {
+    match a {
+        Answer::Error(e) => e.error,
+        Answer::Cmd(c) => panic!("expected an error, got {c:?}"),
+    }
+}
+
+#[test]
+fn a_frame_gets_a_command_with_its_seq_and_learning_follows_collisions() {
+    let mut s = Service::new(Config::default());
+    let Answer::Cmd(c) = s.on_sense("r1", &frame(7, false), 0.0) else {
+        panic!()
+    };
+    assert_eq!(c.seq, 7);
+    for k in 0..40 {
+        s.on_sense("r1", &frame(8 + k, k % 4 == 3), 0.1 * k as f64);
+    }
+    let st = s.status("r1", 4.0).unwrap();
+    assert_eq!((st.frames, st.malformed, st.collisions), (41, 0, 10));
+    assert!(
+        s.robots["r1"].ctl.state().zm_fear.iter().any(|&z| z < 0.0),
+        "eq 7 learned"
+    );
+}
+
+#[test]
+fn bad_frames_are_counted_explained_and_harm_no_other_robot() {
+    let mut s = Service::new(Config::default());
+    s.on_sense("good", &frame(1, false), 0.0);
+    s.on_sense("bad", &frame(1, false), 0.0);
+    assert!(error_of(s.on_sense("bad", b"{not json", 0.1)).contains("not a sense frame"));
+    assert!(
+        error_of(s.on_sense("bad", br#"{"seq": "x", "proximity": []}"#, 0.2))
+            .contains("invalid type")
+    );
+    let short = br#"{"seq": 3, "proximity": [1, 2], "light": []}"#;
+    assert!(error_of(s.on_sense("bad", short, 0.3)).contains("proximity"));
+    // NaN cannot be written in JSON, and an overflowing number is refused by the parser.
+    let inf =
+        br#"{"seq": 4, "proximity": [1e999, 0, 0, 0, 0, 0, 0, 0], "light": [0,0,0,0,0,0,0,0]}"#;
+    assert!(error_of(s.on_sense("bad", inf, 0.4)).contains("out of range"));
+    let unknown = br#"{"seq": 5, "proximity": [0,0,0,0,0,0,0,0], "light": [0,0,0,0,0,0,0,0], "colision": true}"#;
+    assert!(error_of(s.on_sense("bad", unknown, 0.5)).contains("colision"));
+    let st = s.status("bad", 1.0).unwrap();
+    assert!(st.malformed >= 4, "{st:?}");
+    assert_eq!(st.frames, 1);
+    let Answer::Cmd(c) = s.on_sense("good", &frame(2, false), 0.6) else {
+        panic!()
+    };
+    assert_eq!(c.seq, 2);
+    assert_eq!(s.status("good", 1.0).unwrap().malformed, 0);
+}
+
+#[test]
+fn a_new_robot_may_declare_its_layout_and_a_bad_one_is_refused() {
+    let mut s = Service::new(Config {
+        default_layout: None,
+        ..Config::default()
+    });
+    assert!(error_of(s.on_sense("x", &frame(1, false), 0.0)).contains("no layout"));
+    let pioneer = br#"{"seq": 1, "proximity": [5000, 5000, 5000, 400, 5000, 5000, 5000], "layout": "pioneer"}"#;
+    assert!(matches!(s.on_sense("p", pioneer, 0.0), Answer::Cmd(_)));
+    let bad = br#"{"seq": 1, "proximity": [1], "layout": "roomba"}"#;
+    assert!(error_of(s.on_sense("q", bad, 0.0)).contains("roomba"));
+}
+
+#[test]
+fn watchdog_stops_a_silent_robot_once_and_marks_it_stale() {
+    let mut s = Service::new(Config {
+        watchdog: 0.5,
+        ..Config::default()
+    });
+    s.on_sense("r", &frame(9, false), 0.0);
+    assert!(s.watchdog(0.4).is_empty());
+    let stops = s.watchdog(0.6);
+    assert_eq!(stops.len(), 1);
+    let (id, c) = &stops[0];
+    assert_eq!(
+        (id.as_str(), c.seq, c.wheel_left, c.wheel_right),
+        ("r", 9, 0.0, 0.0)
+    );
+    assert!(s.watchdog(2.0).is_empty(), "one stop, not a stream");
+    assert!(s.status("r", 2.0).unwrap().stale);
+    s.on_sense("r", &frame(10, false), 2.1);
+    assert!(!s.status("r", 2.1).unwrap().stale);
+}
+
+#[test]
+fn control_learning_off_leaves_weights_and_save_load_round_trips() {
+    let dir = std::env::temp_dir().join(format!("operant-zenoh-svc-{}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&dir);
+    let mut s = Service::new(Config {
+        state_dir: Some(dir.clone()),
+        ..Config::default()
+    });
+    s.on_sense("r", &frame(1, false), 0.0);
+    s.control("r", "learn_off").unwrap();
+    let before = s.robots["r"].ctl.state().zm_fear.clone();
+    for k in 0..20 {
+        s.on_sense("r", &frame(2 + k, k % 2 == 1), 0.1);
+    }
+    assert_eq!(s.robots["r"].ctl.state().zm_fear, before);
+    s.control("r", "learn_on").unwrap();
+    for k in 0..20 {
+        s.on_sense("r", &frame(30 + k, k % 2 == 1), 0.2);
+    }
+    let learned = s.robots["r"].ctl.state().clone();
+    assert_ne!(learned.zm_fear, before);
+    s.control("r", "save").unwrap();
+    s.control("r", "reset").unwrap();
+    assert_ne!(s.robots["r"].ctl.state(), &learned);
+    s.control("r", "load").unwrap();
+    assert_eq!(s.robots["r"].ctl.state(), &learned);
+    assert!(
+        s.control("r", "dance")
+            .unwrap_err()
+            .contains("unknown operation")
+    );
+    // A new service finds the saved state on the robot's first frame.
+    let mut again = Service::new(Config {
+        state_dir: Some(dir.clone()),
+        ..Config::default()
+    });
+    again.on_sense("r", &frame(1, false), 0.0);
+    assert_eq!(again.robots["r"].ctl.state().zm_fear, learned.zm_fear);
+    let _ = std::fs::remove_dir_all(&dir);
+}

@@ -1,0 +1,166 @@
+"""The zenoh service against eclipse-zenoh's Python binding (same minor
+version as the Rust crate): frames in, commands matched by seq, state and
+control queryables, and a restart after kill -9 (issue #5)."""
+
+import json
+import os
+import pathlib
+import signal
+import socket
+import subprocess
+import time
+
+import pytest
+import zenoh
+
+from conftest import ROOT
+
+ROBOT = "py1"
+
+
+def free_port():
+    s = socket.socket()
+    s.bind(("127.0.0.1", 0))
+    port = s.getsockname()[1]
+    s.close()
+    return port
+
+
+@pytest.fixture(scope="module")
+def service_exe():
+    subprocess.run(["cargo", "build", "--release", "-q", "-p", "operant-zenoh"], cwd=ROOT, check=True)
+    return pathlib.Path(os.environ.get("CARGO_TARGET_DIR", ROOT / "target")) / "release" / "operant-zenoh"
+
+
+def start(exe, port, state_dir):
+    p = subprocess.Popen(
+        [str(exe), "--listen", f"tcp/127.0.0.1:{port}", "serve", "--state-dir", str(state_dir), "--save-every", "0.2"],
+        stderr=subprocess.PIPE,
+    )
+    time.sleep(0.5)
+    return p
+
+
+def session(port):
+    conf = zenoh.Config()
+    conf.insert_json5("connect/endpoints", json.dumps([f"tcp/127.0.0.1:{port}"]))
+    conf.insert_json5("scouting/multicast/enabled", "false")
+    return zenoh.open(conf)
+
+
+class Robot:
+    def __init__(self, s):
+        self.s = s
+        self.sub = s.declare_subscriber(f"operant/{ROBOT}/cmd")
+        self.seq = 0
+
+    def send(self, near, collision):
+        self.seq += 1
+        frame = {
+            "seq": self.seq,
+            "time": self.seq * 0.1,
+            "proximity": [0.0, 900.0 * near, 700.0 * near, 0, 0, 0, 0, 0],
+            "light": [480.0] * 8,
+            "collision": collision,
+            "target_angle": 0.3,
+        }
+        self.s.put(f"operant/{ROBOT}/sense", json.dumps(frame), encoding=zenoh.Encoding.APPLICATION_JSON)
+        deadline = time.time() + 5
+        while time.time() < deadline:
+            sample = self.sub.try_recv()
+            if sample is None:
+                time.sleep(0.001)
+                continue
+            cmd = json.loads(sample.payload.to_bytes())
+            if cmd["seq"] == self.seq:
+                return cmd
+        raise AssertionError(f"no command for seq {self.seq}")
+
+    def query(self, leaf, params=""):
+        for r in self.s.get(f"operant/{ROBOT}/{leaf}{params}", timeout=5.0):
+            if r.ok is not None:
+                return json.loads(r.ok.payload.to_bytes())
+            raise AssertionError(r.err.payload.to_bytes())
+        raise AssertionError(f"no reply on {leaf}")
+
+
+def wait_ready(robot):
+    for _ in range(50):
+        try:
+            return robot.send(0.0, False)
+        except AssertionError:
+            continue
+    raise AssertionError("service never answered")
+
+
+def test_python_client_frames_commands_state_and_learning_switch(service_exe, tmp_path):
+    port = free_port()
+    p = start(service_exe, port, tmp_path)
+    try:
+        s = session(port)
+        r = Robot(s)
+        wait_ready(r)
+        cmds = [r.send(k % 10 / 10, k % 10 == 9) for k in range(60)]
+        assert [c["seq"] for c in cmds] == list(range(2, 62)), "each command answers its frame"
+        assert set(cmds[0]) >= {"omega", "wheel_left", "wheel_right", "winner", "fear", "pleasure", "hunger"}
+        state = r.query("state")
+        assert state["format"] == "operant-controller"
+        learned = state["state"]["zm_fear"]
+        assert r.query("params")["nodes"] == 7
+        assert "learn_off" in r.query("control", "?op=learn_off")["result"]
+        for k in range(30):
+            r.send(k % 10 / 10, k % 10 == 9)
+        assert r.query("state")["state"]["zm_fear"] == learned, "learning off: weights untouched"
+        r.query("control", "?op=learn_on")
+        for k in range(30):
+            r.send(k % 10 / 10, k % 10 == 9)
+        assert r.query("state")["state"]["zm_fear"] != learned, "learning on again"
+        # A malformed frame is answered on error and counted; the robot carries on.
+        errs = s.declare_subscriber(f"operant/{ROBOT}/error")
+        s.put(f"operant/{ROBOT}/sense", b"{not json")
+        deadline, err = time.time() + 5, None
+        while err is None and time.time() < deadline:
+            err = errs.try_recv()
+            time.sleep(0.005)
+        assert err is not None and "not a sense frame" in json.loads(err.payload.to_bytes())["error"]
+        r.send(0.5, False)
+        s.close()
+    finally:
+        p.send_signal(signal.SIGINT)
+        p.wait(timeout=10)
+    assert (tmp_path / f"{ROBOT}.json").exists(), "state saved on SIGINT"
+
+
+def _flat(zm):
+    """nalgebra's DMatrix serialises as [data, nrows, ncols]."""
+    return zm[0]
+
+
+def test_kill_9_mid_learning_then_restart_restores_the_learned_state(service_exe, tmp_path):
+    port = free_port()
+    p = start(service_exe, port, tmp_path)
+    s = session(port)
+    r = Robot(s)
+    wait_ready(r)
+    for k in range(80):
+        r.send(k % 10 / 10, k % 10 == 9)
+    time.sleep(0.6)  # at least two periodic saves
+    for k in range(200):  # keep learning while it dies
+        r.send(k % 10 / 10, k % 10 == 9)
+    p.send_signal(signal.SIGKILL)
+    p.wait(timeout=10)
+    s.close()
+    on_disk = json.loads((tmp_path / f"{ROBOT}.json").read_text())
+    assert on_disk["format"] == "operant-controller", "the file is whole after kill -9"
+    assert min(_flat(on_disk["state"]["zm_fear"])) < -0.01, "what was saved had learned"
+    p2 = start(service_exe, port, tmp_path)
+    try:
+        s2 = session(port)
+        r2 = Robot(s2)
+        wait_ready(r2)  # one frame without collision: eq 7 does not learn
+        restored = r2.query("state")["state"]["zm_fear"]
+        assert restored == on_disk["state"]["zm_fear"], "the restarted service continues from the file"
+        s2.close()
+    finally:
+        p2.send_signal(signal.SIGINT)
+        p2.wait(timeout=10)
