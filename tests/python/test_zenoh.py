@@ -10,6 +10,7 @@ import socket
 import subprocess
 import time
 
+import jsonschema
 import pytest
 import zenoh
 
@@ -101,9 +102,15 @@ def test_python_client_frames_commands_state_and_learning_switch(service_exe, tm
         r = Robot(s)
         wait_ready(r)
         cmds = [r.send(k % 10 / 10, k % 10 == 9) for k in range(60)]
+        schemas = ROOT / "schemas"
+        load = lambda n: json.loads((schemas / n).read_text())
+        for c in cmds:
+            jsonschema.validate(c, load("cmd.schema.json"))
         assert [c["seq"] for c in cmds] == list(range(2, 62)), "each command answers its frame"
         assert set(cmds[0]) >= {"omega", "wheel_left", "wheel_right", "winner", "fear", "pleasure", "hunger"}
         state = r.query("state")
+        jsonschema.validate(state, load("state.schema.json"))
+        jsonschema.validate(r.query("params"), load("params.schema.json"))
         assert state["format"] == "operant-controller"
         learned = state["state"]["zm_fear"]
         assert r.query("params")["nodes"] == 7

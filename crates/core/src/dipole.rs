@@ -28,6 +28,7 @@ pub enum Depletion {
 
 /// The two transmitter gates of one gated dipole.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[cfg_attr(feature = "schemars", derive(schemars::JsonSchema))]
 pub struct GatedDipole {
     /// On-channel transmitter level, in [0, 1].
     pub on: f64,
@@ -90,6 +91,7 @@ impl GatedDipole {
 
 /// The two coupled dipoles of Fig 8: food (nonlinear) feeding hunger (linear).
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[cfg_attr(feature = "schemars", derive(schemars::JsonSchema))]
 pub struct HungerCycle {
     /// The food dipole: positive output while eating, negative rebound after.
     pub food: GatedDipole,

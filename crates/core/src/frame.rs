@@ -6,6 +6,7 @@ use serde::{Deserialize, Serialize};
 
 /// One cycle's raw readings, as the robot reports them.
 #[derive(Debug, Clone, Default, PartialEq, Serialize, Deserialize)]
+#[cfg_attr(feature = "schemars", derive(schemars::JsonSchema))]
 pub struct SensorFrame {
     /// Raw proximity-CS readings, in the layout's order.
     pub proximity: Vec<f64>,
@@ -20,6 +21,7 @@ pub struct SensorFrame {
 
 /// One cycle's command.
 #[derive(Debug, Clone, Copy, Default, PartialEq, Serialize, Deserialize)]
+#[cfg_attr(feature = "schemars", derive(schemars::JsonSchema))]
 pub struct MotorCommand {
     /// Angular velocity of the winning node (eq 10), rad/s, counter-clockwise positive.
     pub omega: f64,

@@ -6,6 +6,7 @@ use serde::{Deserialize, Serialize};
 
 /// How a raw reading codes nearness (eq 1's I_i).
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[cfg_attr(feature = "schemars", derive(schemars::JsonSchema))]
 #[serde(tag = "polarity", rename_all = "snake_case")]
 pub enum Polarity {
     /// Larger = closer or brighter (Khepera IR): I = reading / full_scale.
@@ -48,6 +49,7 @@ impl Polarity {
 
 /// The CSs of one robot: proximity CSs (obstacles) and light CSs (food).
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[cfg_attr(feature = "schemars", derive(schemars::JsonSchema))]
 pub struct SensorLayout {
     /// One entry per proximity CS, in the frame's `proximity` order.
     pub proximity: Vec<Polarity>,
@@ -58,6 +60,7 @@ pub struct SensorLayout {
 /// Wheel geometry of a differential drive, and the cruise speed the paper's
 /// robots held while the map chose the angular velocity.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[cfg_attr(feature = "schemars", derive(schemars::JsonSchema))]
 pub struct Wheels {
     /// Distance between the wheels, m.
     pub base: f64,

@@ -11,6 +11,7 @@ use serde::{Deserialize, Serialize};
 
 /// Which step teaches the angular-velocity map (eq 7 for fear, eq 11 for pleasure).
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[cfg_attr(feature = "schemars", derive(schemars::JsonSchema))]
 #[serde(rename_all = "snake_case")]
 pub enum MapLearning {
     /// Only on steps where the drive's UCS is present (a collision onset, a light
@@ -22,6 +23,7 @@ pub enum MapLearning {
 
 /// Which node of the angular-velocity map eqs 7 and 11 credit.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[cfg_attr(feature = "schemars", derive(schemars::JsonSchema))]
 #[serde(rename_all = "snake_case")]
 pub enum Credit {
     /// G(t), the peak of the desired Gaussian, as printed.
@@ -34,6 +36,7 @@ pub enum Credit {
 
 /// Where the STM trace of x1 is used (with `stm_trace` > 0).
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[cfg_attr(feature = "schemars", derive(schemars::JsonSchema))]
 #[serde(rename_all = "snake_case")]
 pub enum TraceRole {
     /// Everywhere: drives (eq 2), polyvalent cells and the map (eqs 3, 9) and
@@ -54,6 +57,7 @@ pub enum TraceRole {
 /// fullness lasts about 150 time units after a small meal and about 250 after a
 /// full one (Fig 9), strictly increasing in meal size.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[cfg_attr(feature = "schemars", derive(schemars::JsonSchema))]
 #[serde(default, deny_unknown_fields)]
 pub struct HungerParams {
     /// Tonic arousal of both food-dipole channels.
@@ -100,6 +104,7 @@ impl Default for HungerParams {
 
 /// All constants of the network (eqs 1-11, sections 4.2 and 4.3).
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[cfg_attr(feature = "schemars", derive(schemars::JsonSchema))]
 #[serde(default, deny_unknown_fields)]
 pub struct Params {
     /// N, nodes in the angular-velocity map (Fig 3). The paper used 11; the

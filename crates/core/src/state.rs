@@ -6,6 +6,13 @@
 
 use crate::{Error, HungerCycle, Params, SensorLayout, Wheels};
 use nalgebra::{DMatrix, DVector};
+
+/// How nalgebra writes a vector: [data, rows, null].
+#[cfg(feature = "schemars")]
+type VectorJson = (Vec<f64>, usize, Option<()>);
+/// How nalgebra writes a matrix: [column-major data, rows, columns].
+#[cfg(feature = "schemars")]
+type MatrixJson = (Vec<f64>, usize, usize);
 use serde::{Deserialize, Serialize};
 
 /// Version of the `State` and `Snapshot` formats.
@@ -13,18 +20,24 @@ pub const STATE_VERSION: u32 = 1;
 
 /// The network's memory: weights, traces, transmitter gates.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[cfg_attr(feature = "schemars", derive(schemars::JsonSchema))]
 pub struct State {
     /// Format version, `STATE_VERSION`.
     pub version: u32,
     /// z_1i of the fear drive (eqs 2, 5), one per CS.
+    #[cfg_attr(feature = "schemars", schemars(with = "VectorJson"))]
     pub z_fear: DVector<f64>,
     /// z_1i of the pleasure drive (eqs 2, 5), one per CS.
+    #[cfg_attr(feature = "schemars", schemars(with = "VectorJson"))]
     pub z_pleasure: DVector<f64>,
     /// zm_ij from P- to the map (eq 7, in [-1, 0]): rows nodes, columns CSs.
+    #[cfg_attr(feature = "schemars", schemars(with = "MatrixJson"))]
     pub zm_fear: DMatrix<f64>,
     /// zm_ij from P+ to the map (eq 11, in [0, 1]): rows nodes, columns CSs.
+    #[cfg_attr(feature = "schemars", schemars(with = "MatrixJson"))]
     pub zm_pleasure: DMatrix<f64>,
     /// STM trace of x1 (equal to x1 when `stm_trace` = 0).
+    #[cfg_attr(feature = "schemars", schemars(with = "VectorJson"))]
     pub trace: DVector<f64>,
     /// Summed light input of the last step, for the reward UCS.
     pub last_brightness: Option<f64>,
@@ -113,6 +126,7 @@ impl State {
 /// A whole controller in one document: the format the CLI, the FMU, the zenoh
 /// service and the links save and load.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[cfg_attr(feature = "schemars", derive(schemars::JsonSchema))]
 pub struct Snapshot {
     /// Always "operant-controller", so a stray JSON file is refused clearly.
     pub format: String,

@@ -10,4 +10,5 @@ pub mod keys;
 pub mod messages;
 pub mod net;
 pub mod robot;
+pub mod schemas;
 pub mod service;

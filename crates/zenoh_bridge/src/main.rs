@@ -51,6 +51,12 @@ enum Command {
         #[arg(long, default_value_t = 10.0)]
         save_every: f64,
     },
+    /// Write the messages' JSON Schema files (the repo keeps them in schemas/).
+    Schemas {
+        /// Directory.
+        #[arg(long, default_value = "schemas")]
+        out: PathBuf,
+    },
     /// A simulated robot: train through the service, then evaluate (prints JSON).
     SimRobot {
         /// Robot id.
@@ -135,6 +141,16 @@ fn run(cli: Cli) -> Result<(), String> {
             }
             let n = running.stop()?;
             eprintln!("operant-zenoh: stopped, {n} state(s) saved");
+            Ok(())
+        }
+        Command::Schemas { out } => {
+            std::fs::create_dir_all(&out).map_err(|e| format!("{}: {e}", out.display()))?;
+            for (name, schema) in operant_zenoh::schemas::all() {
+                let f = out.join(name);
+                std::fs::write(&f, operant_zenoh::schemas::text(&schema))
+                    .map_err(|e| format!("{}: {e}", f.display()))?;
+                println!("wrote {}", f.display());
+            }
             Ok(())
         }
         Command::SimRobot {

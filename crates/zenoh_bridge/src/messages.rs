@@ -5,7 +5,7 @@ use operant_core::{MotorCommand, SensorFrame};
 use serde::{Deserialize, Serialize};
 
 /// `<prefix>/<robot>/sense`: one sensor frame.
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize, schemars::JsonSchema)]
 #[serde(deny_unknown_fields)]
 pub struct Sense {
     /// The robot's sequence number; the command that answers it carries it back.
@@ -46,7 +46,7 @@ impl Sense {
 }
 
 /// A layout by preset name or in full.
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize, schemars::JsonSchema)]
 #[serde(untagged)]
 pub enum LayoutDecl {
     /// `khepera` (8 + 8, all sensors), `khepera6` (the paper's 6 + 6), `pioneer`.
@@ -61,7 +61,7 @@ pub enum LayoutDecl {
 }
 
 /// `<prefix>/<robot>/cmd`: the answer to one frame.
-#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize, schemars::JsonSchema)]
 pub struct Cmd {
     /// The frame's `seq`.
     pub seq: u64,
@@ -103,7 +103,7 @@ impl Cmd {
 }
 
 /// `<prefix>/<robot>/status`: once a second.
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize, schemars::JsonSchema)]
 pub struct Status {
     /// The robot id.
     pub robot: String,
@@ -122,7 +122,7 @@ pub struct Status {
 }
 
 /// `<prefix>/<robot>/error`: why a frame was refused.
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize, schemars::JsonSchema)]
 pub struct ErrorMsg {
     /// The frame's `seq`, when it could be read.
     pub seq: Option<u64>,
