@@ -171,3 +171,31 @@ def test_kill_9_mid_learning_then_restart_restores_the_learned_state(service_exe
     finally:
         p2.send_signal(signal.SIGINT)
         p2.wait(timeout=10)
+
+
+def test_cbor_frames_get_cbor_commands_declared_in_the_encoding(service_exe, tmp_path):
+    import cbor2
+
+    port = free_port()
+    p = start(service_exe, port, tmp_path)
+    try:
+        s = session(port)
+        sub = s.declare_subscriber("operant/cb1/cmd")
+        got = None
+        for attempt in range(50):
+            frame = {"seq": attempt + 1, "proximity": [0.0, 500.0, 0, 0, 0, 0, 0, 0], "light": [480.0] * 8}
+            s.put("operant/cb1/sense", cbor2.dumps(frame), encoding=zenoh.Encoding.APPLICATION_CBOR)
+            deadline = time.time() + 0.2
+            while got is None and time.time() < deadline:
+                got = sub.try_recv()
+                time.sleep(0.002)
+            if got is not None:
+                break
+        assert got is not None, "no command"
+        assert str(got.encoding).startswith("application/cbor"), got.encoding
+        cmd = cbor2.loads(got.payload.to_bytes())
+        assert cmd["seq"] >= 1 and {"omega", "wheel_left", "wheel_right"} <= set(cmd)
+        s.close()
+    finally:
+        p.send_signal(signal.SIGINT)
+        p.wait(timeout=10)

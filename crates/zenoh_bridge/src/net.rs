@@ -5,7 +5,7 @@
 
 use crate::keys::Keys;
 use crate::messages::Cmd;
-use crate::service::{Answer, Config, Service};
+use crate::service::{Answer, Config, Format, Service};
 use std::collections::BTreeMap;
 use std::path::PathBuf;
 use std::sync::atomic::{AtomicBool, Ordering};
@@ -78,10 +78,22 @@ pub struct Running {
 }
 
 fn put(session: &zenoh::Session, key: &str, value: &impl serde::Serialize) {
-    if let Ok(bytes) = serde_json::to_vec(value) {
+    put_as(session, key, value, Format::Json);
+}
+
+/// The zenoh encoding of a format.
+pub fn encoding(f: Format) -> Encoding {
+    match f {
+        Format::Json => Encoding::APPLICATION_JSON,
+        Format::Cbor => Encoding::APPLICATION_CBOR,
+    }
+}
+
+fn put_as(session: &zenoh::Session, key: &str, value: &impl serde::Serialize, f: Format) {
+    if let Ok(bytes) = f.encode(value) {
         let _ = session
             .put(key, bytes)
-            .encoding(Encoding::APPLICATION_JSON)
+            .encoding(encoding(f))
             .congestion_control(CongestionControl::Block)
             .express(true)
             .wait();
@@ -123,11 +135,19 @@ pub fn serve(o: &Options, config: Config) -> Result<Running, String> {
                     continue;
                 };
                 let bytes = sample.payload().to_bytes();
+                // A robot that speaks CBOR is answered in CBOR; JSON otherwise.
+                let format = if *sample.encoding() == Encoding::APPLICATION_CBOR {
+                    Format::Cbor
+                } else {
+                    Format::Json
+                };
                 let now = t0.elapsed().as_secs_f64();
-                let answer = svc.lock().map(|mut g| g.on_sense(robot, &bytes, now));
+                let answer = svc
+                    .lock()
+                    .map(|mut g| g.on_sense_as(robot, &bytes, format, now));
                 match answer {
-                    Ok(Answer::Cmd(c)) => put(&s, &k.key(robot, "cmd"), &c),
-                    Ok(Answer::Error(e)) => put(&s, &k.key(robot, "error"), &e),
+                    Ok(Answer::Cmd(c)) => put_as(&s, &k.key(robot, "cmd"), &c, format),
+                    Ok(Answer::Error(e)) => put_as(&s, &k.key(robot, "error"), &e, format),
                     Err(_) => continue,
                 }
                 let known = svc
@@ -226,7 +246,7 @@ pub fn serve(o: &Options, config: Config) -> Result<Running, String> {
                 let now = t0.elapsed().as_secs_f64();
                 let Ok(mut g) = svc.lock() else { continue };
                 for (id, c) in g.watchdog(now) {
-                    put(&s, &k.key(&id, "cmd"), &c);
+                    put_as(&s, &k.key(&id, "cmd"), &c, g.format_of(&id));
                 }
                 if now - last_status >= 1.0 {
                     last_status = now;

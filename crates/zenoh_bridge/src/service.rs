@@ -56,6 +56,44 @@ pub struct Robot {
     last_seq: u64,
     last_frame: f64,
     stale: bool,
+    format: Format,
+}
+
+/// A payload format, declared in the zenoh encoding.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Format {
+    /// application/json (the default).
+    Json,
+    /// application/cbor.
+    Cbor,
+}
+
+impl Format {
+    /// Decode a message.
+    pub fn decode<T: serde::de::DeserializeOwned>(self, bytes: &[u8]) -> Result<T, String> {
+        match self {
+            Format::Json => serde_json::from_slice(bytes).map_err(|e| e.to_string()),
+            // Through a JSON value: CBOR writers send 0 as an integer, and a
+            // float field should take it as JSON's does.
+            Format::Cbor => {
+                let v: serde_json::Value =
+                    ciborium::from_reader(bytes).map_err(|e| e.to_string())?;
+                serde_json::from_value(v).map_err(|e| e.to_string())
+            }
+        }
+    }
+
+    /// Encode a message.
+    pub fn encode<T: serde::Serialize>(self, value: &T) -> Result<Vec<u8>, String> {
+        match self {
+            Format::Json => serde_json::to_vec(value).map_err(|e| e.to_string()),
+            Format::Cbor => {
+                let mut out = Vec::new();
+                ciborium::into_writer(value, &mut out).map_err(|e| e.to_string())?;
+                Ok(out)
+            }
+        }
+    }
 }
 
 /// What a frame produced.
@@ -123,13 +161,20 @@ impl Service {
             last_seq: 0,
             last_frame: f64::NAN,
             stale: false,
+            format: Format::Json,
         })
     }
 
-    /// A frame for `robot` at time `now` (s): a command, or an error saying why not.
+    /// A JSON frame for `robot` at time `now` (s): a command, or an error saying why not.
     pub fn on_sense(&mut self, robot: &str, bytes: &[u8], now: f64) -> Answer {
-        let parsed: Result<Sense, String> =
-            serde_json::from_slice(bytes).map_err(|e| format!("not a sense frame: {e}"));
+        self.on_sense_as(robot, bytes, Format::Json, now)
+    }
+
+    /// A frame in `format`.
+    pub fn on_sense_as(&mut self, robot: &str, bytes: &[u8], format: Format, now: f64) -> Answer {
+        let parsed: Result<Sense, String> = format
+            .decode(bytes)
+            .map_err(|e| format!("not a sense frame: {e}"));
         if !self.robots.contains_key(robot) {
             let decl = parsed.as_ref().ok().and_then(|s| s.layout.clone());
             match self.make_robot(robot, decl.as_ref()) {
@@ -145,6 +190,7 @@ impl Service {
             }
         }
         let r = self.robots.get_mut(robot).expect("inserted above");
+        r.format = format;
         let s = match parsed {
             Ok(s) => s,
             Err(e) => {
@@ -205,6 +251,11 @@ impl Service {
                 (id.clone(), Cmd::stop(r.last_seq))
             })
             .collect()
+    }
+
+    /// The format `robot` last spoke (its commands go out in it).
+    pub fn format_of(&self, robot: &str) -> Format {
+        self.robots.get(robot).map_or(Format::Json, |r| r.format)
     }
 
     /// A robot's status.

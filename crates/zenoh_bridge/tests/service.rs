@@ -1,7 +1,7 @@
 //! The service without the network: frames, bad input, watchdog, control, persistence.
 
 use operant_zenoh::messages::Sense;
-use operant_zenoh::service::{Answer, Config, Service};
+use operant_zenoh::service::{Answer, Config, Format, Service};
 
 fn frame(seq: u64, collision: bool) -> Vec<u8> {
     serde_json::to_vec(&Sense {
@@ -143,4 +143,25 @@ fn control_learning_off_leaves_weights_and_save_load_round_trips() {
     again.on_sense("r", &frame(1, false), 0.0);
     assert_eq!(again.robots["r"].ctl.state().zm_fear, learned.zm_fear);
     let _ = std::fs::remove_dir_all(&dir);
+}
+
+#[test]
+fn cbor_frames_are_understood_and_the_robot_is_answered_in_cbor() {
+    let mut s = Service::new(Config::default());
+    let sense: Sense = serde_json::from_slice(&frame(3, false)).unwrap();
+    let cbor = Format::Cbor.encode(&sense).unwrap();
+    assert_ne!(cbor, frame(3, false), "a different encoding");
+    let Answer::Cmd(c) = s.on_sense_as("c", &cbor, Format::Cbor, 0.0) else {
+        panic!()
+    };
+    assert_eq!(c.seq, 3);
+    assert_eq!(s.format_of("c"), Format::Cbor);
+    let back: operant_zenoh::messages::Cmd = Format::Cbor
+        .decode(&Format::Cbor.encode(&c).unwrap())
+        .unwrap();
+    assert_eq!(back, c);
+    assert!(matches!(
+        s.on_sense_as("c", b"\xff\x00", Format::Cbor, 0.1),
+        Answer::Error(_)
+    ));
 }
