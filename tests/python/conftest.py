@@ -27,9 +27,10 @@ def dist():
 
 @pytest.fixture(scope="session")
 def operant_cli():
-    """Run the `operant` CLI (release) and return its JSON on stdout."""
-    subprocess.run(["cargo", "build", "--release", "-q", "-p", "operant"], cwd=ROOT, check=True)
-    exe = pathlib.Path(os.environ.get("CARGO_TARGET_DIR", ROOT / "target")) / "release" / "operant"
+    """Run the `operant` CLI (the debug build `cargo test` already made; the
+    model and simulator are optimised in it) and return its JSON on stdout."""
+    subprocess.run(["cargo", "build", "-q", "-p", "operant"], cwd=ROOT, check=True)
+    exe = pathlib.Path(os.environ.get("CARGO_TARGET_DIR", ROOT / "target")) / "debug" / "operant"
 
     def run(*args):
         out = subprocess.run(

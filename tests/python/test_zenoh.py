@@ -29,8 +29,8 @@ def free_port():
 
 @pytest.fixture(scope="module")
 def service_exe():
-    subprocess.run(["cargo", "build", "--release", "-q", "-p", "operant-zenoh"], cwd=ROOT, check=True)
-    return pathlib.Path(os.environ.get("CARGO_TARGET_DIR", ROOT / "target")) / "release" / "operant-zenoh"
+    subprocess.run(["cargo", "build", "-q", "-p", "operant-zenoh"], cwd=ROOT, check=True)
+    return pathlib.Path(os.environ.get("CARGO_TARGET_DIR", ROOT / "target")) / "debug" / "operant-zenoh"
 
 
 def start(exe, port, state_dir):
