@@ -14,11 +14,25 @@ fn pct(v: &mut [f64], p: f64) -> f64 {
 }
 
 fn main() {
-    let n: usize = std::env::args().nth(1).and_then(|s| s.parse().ok()).unwrap_or(5000);
-    let port = std::net::TcpListener::bind("127.0.0.1:0").unwrap().local_addr().unwrap().port();
-    let server = Options { listen: vec![format!("tcp/127.0.0.1:{port}")], save_every: 0.0, ..Options::default() };
+    let n: usize = std::env::args()
+        .nth(1)
+        .and_then(|s| s.parse().ok())
+        .unwrap_or(5000);
+    let port = std::net::TcpListener::bind("127.0.0.1:0")
+        .unwrap()
+        .local_addr()
+        .unwrap()
+        .port();
+    let server = Options {
+        listen: vec![format!("tcp/127.0.0.1:{port}")],
+        save_every: 0.0,
+        ..Options::default()
+    };
     let running = serve(&server, Default::default()).unwrap();
-    let client = Options { connect: vec![format!("tcp/127.0.0.1:{port}")], ..Options::default() };
+    let client = Options {
+        connect: vec![format!("tcp/127.0.0.1:{port}")],
+        ..Options::default()
+    };
 
     // Plain ping-pong: an echo session beside the service's, same endpoint.
     let echo = zenoh::open(zenoh_config(&client).unwrap()).wait().unwrap();
@@ -26,7 +40,10 @@ fn main() {
     let e2 = echo.clone();
     std::thread::spawn(move || {
         while let Ok(s) = echo_sub.recv() {
-            let _ = e2.put("bench/pong", s.payload().clone()).express(true).wait();
+            let _ = e2
+                .put("bench/pong", s.payload().clone())
+                .express(true)
+                .wait();
         }
     });
     let pinger = zenoh::open(zenoh_config(&client).unwrap()).wait().unwrap();
@@ -46,13 +63,21 @@ fn main() {
     let mut c = Client::open(&client, "bench").unwrap();
     for _ in 0..200 {
         let _ = c.exchange(frame.clone());
-        pinger.put("bench/ping", payload.clone()).express(true).wait().unwrap();
+        pinger
+            .put("bench/ping", payload.clone())
+            .express(true)
+            .wait()
+            .unwrap();
         let _ = pong.recv_timeout(Duration::from_secs(1));
     }
     let (mut svc, mut plain) = (Vec::with_capacity(n), Vec::with_capacity(n));
     for _ in 0..n {
         let t = Instant::now();
-        pinger.put("bench/ping", payload.clone()).express(true).wait().unwrap();
+        pinger
+            .put("bench/ping", payload.clone())
+            .express(true)
+            .wait()
+            .unwrap();
         pong.recv_timeout(Duration::from_secs(1)).unwrap().unwrap();
         plain.push(t.elapsed().as_secs_f64() * 1e6);
         let t = Instant::now();
