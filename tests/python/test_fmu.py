@@ -230,3 +230,27 @@ def test_weights_learned_with_the_cli_are_the_controllers_start_state(operant_cl
     assert fresh.get("fear") > 0.0, "the learned CS weights fire the fear drive at once"
     assert fresh.get("omega") != 0.0, "and the learned map turns the robot"
     fresh.close()
+
+
+def test_debug_logging_follows_the_categories_and_errors_always_reach_the_logger(dist):
+    log = []
+    s = Slave(dist / KHEPERA_CTL, name="logs", log=log, logging_on=False)
+    s.init()
+    assert not any("ready" in m for _, _, m in log), "logging off: no events"
+    s.fmu.setDebugLogging(True, ["logEvents"])
+    s.fmu.reset()
+    s.init()
+    events = [(c, m) for _, c, m in log if "ready" in m]
+    assert events and events[-1][0] == "logEvents", log
+    n = len(log)
+    s.fmu.setDebugLogging(True, ["logStatusError"])
+    s.fmu.reset()
+    s.init()
+    assert not any("ready" in m for _, _, m in log[n:]), "events filtered out"
+    with pytest.raises(FMICallException):
+        s.set("target_angle", 9.0)
+    assert any(c == "logStatusError" and "target_angle" in m for _, c, m in log[n:]), log[n:]
+    with pytest.raises(FMICallException):
+        s.fmu.setDebugLogging(True, ["noSuchCategory"])
+    assert any("noSuchCategory" in m for _, _, m in log), log
+    s.close()
