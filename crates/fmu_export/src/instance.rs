@@ -115,9 +115,6 @@ pub struct Instance {
     enabled: [bool; 4],
 }
 
-// The importer's environment pointer is only handed back to its own logger.
-unsafe impl Send for Instance {}
-
 impl Instance {
     /// A new instance in the instantiated state.
     pub fn new(
