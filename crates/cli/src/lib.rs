@@ -11,18 +11,4 @@ pub mod experiments;
 pub mod plot;
 pub mod report;
 
-use operant_core::Params;
-use std::path::Path;
-
-/// Read Params from a TOML or JSON file (by extension; TOML otherwise).
-pub fn load_params(path: &Path) -> Result<Params, String> {
-    let text = std::fs::read_to_string(path).map_err(|e| format!("{}: {e}", path.display()))?;
-    let p: Params = if path.extension().is_some_and(|e| e == "json") {
-        serde_json::from_str(&text).map_err(|e| format!("{}: {e}", path.display()))?
-    } else {
-        toml::from_str(&text).map_err(|e| format!("{}: {e}", path.display()))?
-    };
-    p.validate()
-        .map_err(|e| format!("{}: {e}", path.display()))?;
-    Ok(p)
-}
+pub use operant_store::load_params;

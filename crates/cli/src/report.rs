@@ -68,22 +68,7 @@ pub struct Report {
     pub claims: Vec<Claim>,
 }
 
-/// Write `bytes` to `path` through a temporary file and a rename, so a reader
-/// never sees half a file and an interrupted run leaves the old one.
-pub fn write_atomic(path: &Path, bytes: &[u8]) -> Result<(), String> {
-    let tmp = path.with_extension(format!(
-        "{}.tmp",
-        path.extension().and_then(|e| e.to_str()).unwrap_or("")
-    ));
-    {
-        use std::io::Write;
-        let mut f = std::fs::File::create(&tmp).map_err(|e| format!("{}: {e}", tmp.display()))?;
-        f.write_all(bytes)
-            .and_then(|()| f.sync_all())
-            .map_err(|e| format!("{}: {e}", tmp.display()))?;
-    }
-    std::fs::rename(&tmp, path).map_err(|e| format!("{}: {e}", path.display()))
-}
+pub use operant_store::write_atomic;
 
 impl Report {
     /// The JSON document written to `<name>.json`: the experiment's own fields

@@ -252,6 +252,25 @@ impl Controller {
 
     /// One cycle of the network: sense, drive competition, map, learning, wheels.
     pub fn step(&mut self, frame: &SensorFrame) -> Result<MotorCommand, Error> {
+        self.cycle(frame, frame.target_angle)
+    }
+
+    /// One cycle of section 5's training protocol with node `node` "turned on":
+    /// it is the desired node (its target angle replaces the frame's), and the
+    /// returned wheel speeds execute its angular velocity (eq 10) at cruise
+    /// speed, so eq 7 credits the node that actually moved. `omega` stays the map's.
+    pub fn step_node(&mut self, frame: &SensorFrame, node: usize) -> Result<MotorCommand, Error> {
+        let nodes = self.params.nodes;
+        if node >= nodes {
+            return Err(Error::Node { node, nodes });
+        }
+        let mut cmd = self.cycle(frame, self.target_angle_for_node(node))?;
+        let w = self.geometry.eq10_angular_velocity(node);
+        (cmd.wheel_left, cmd.wheel_right) = self.wheels.decompose(self.wheels.cruise_speed, w);
+        Ok(cmd)
+    }
+
+    fn cycle(&mut self, frame: &SensorFrame, target_angle: f64) -> Result<MotorCommand, Error> {
         self.check_frame(frame)?;
         let p = &self.params;
         let np = self.layout.proximity.len();
@@ -323,7 +342,7 @@ impl Controller {
         };
 
         // Eqs 6 and 8: the desired Gaussian (cached while n_d is unchanged).
-        let n_d = self.geometry.eq6_node(p.target_gain * frame.target_angle);
+        let n_d = self.geometry.eq6_node(p.target_gain * target_angle);
         if self.gx_key != Some(n_d.to_bits()) {
             self.kernel.map(n_d, &mut self.gx);
             self.gx_key = Some(n_d.to_bits());

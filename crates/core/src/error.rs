@@ -38,6 +38,14 @@ pub enum Error {
     /// The sensor layout or wheel geometry cannot drive the model.
     #[error("layout: {0}")]
     Layout(String),
+    /// A node index outside the angular velocity map (section 5's training).
+    #[error("node {node}: the angular velocity map has {nodes} nodes (0 to {})", nodes.saturating_sub(1))]
+    Node {
+        /// The node asked for.
+        node: usize,
+        /// Nodes in the map.
+        nodes: usize,
+    },
     /// A saved state does not fit this controller or this version of the format.
     #[error("state: {0}")]
     State(String),

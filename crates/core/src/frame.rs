@@ -38,3 +38,11 @@ pub struct MotorCommand {
     /// Hunger dipole output: positive = hungry, negative = fullness (Fig 9).
     pub hunger: f64,
 }
+
+/// Heading error (rad, counter-clockwise positive, in (-pi, pi]) from a pose
+/// (x, y, theta) to a goal: section 5's target angle for reactive target reaching.
+pub fn heading_error(x: f64, y: f64, theta: f64, goal: [f64; 2]) -> f64 {
+    let bearing = (goal[1] - y).atan2(goal[0] - x);
+    let e = bearing - theta;
+    e.sin().atan2(e.cos())
+}

@@ -41,7 +41,7 @@ mod state;
 pub use controller::{Controller, Diagnostics, Drive};
 pub use dipole::{GatedDipole, HungerCycle};
 pub use error::Error;
-pub use frame::{MotorCommand, SensorFrame};
+pub use frame::{MotorCommand, SensorFrame, heading_error};
 pub use layout::{Polarity, SensorLayout, Wheels};
 pub use params::{Credit, HungerParams, MapLearning, Params, TraceRole};
 pub use state::{SNAPSHOT_FORMAT, STATE_VERSION, Snapshot, State};

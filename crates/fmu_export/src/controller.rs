@@ -22,13 +22,11 @@ pub const START_STATE: &str = "start_state.json";
 
 /// A body by name, with every sensor it has in use.
 pub fn body(name: &str) -> Body {
-    let mut b = match name {
+    match name {
         "pioneer" => Body::pioneer(),
         _ => Body::khepera(),
-    };
-    b.used_proximity = (0..b.proximity.len()).collect();
-    b.used_light = (0..b.light_sensors.len()).collect();
-    b
+    }
+    .all_sensors()
 }
 
 /// Core's `Params` flattened to (name, value): the FMU's parameters, derived
@@ -419,26 +417,11 @@ impl Model for ControllerModel {
 
     fn do_step(&mut self, _t: f64, _h: f64) -> Result<(), String> {
         let c = self.ctl.as_mut().ok_or("not initialised")?;
-        let nodes = c.params().nodes;
-        let explore = usize::try_from(self.explore_node).ok();
-        if let Some(k) = explore
-            && k >= nodes
-        {
-            return Err(format!("explore_node = {k}, but the map has {nodes} nodes"));
+        let cmd = match usize::try_from(self.explore_node) {
+            Ok(k) => c.step_node(&self.frame, k),
+            Err(_) => c.step(&self.frame),
         }
-        let target = self.frame.target_angle;
-        if let Some(k) = explore {
-            self.frame.target_angle = c.target_angle_for_node(k);
-        }
-        let result = c.step(&self.frame);
-        self.frame.target_angle = target;
-        let mut cmd = result.map_err(|e| e.to_string())?;
-        if let Some(k) = explore {
-            let w = c.geometry().eq10_angular_velocity(k);
-            let (l, r) = c.wheels().decompose(c.wheels().cruise_speed, w);
-            cmd.wheel_left = l;
-            cmd.wheel_right = r;
-        }
+        .map_err(|e| e.to_string())?;
         self.out = cmd;
         Ok(())
     }

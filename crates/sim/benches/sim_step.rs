@@ -10,11 +10,11 @@ use operant_sim::{Body, Scenario, World, braitenberg};
 use std::hint::black_box;
 
 fn robot_steps(c: &mut Criterion, name: &str, scenario: &str, all_sensors: bool) {
-    let mut body = Body::khepera();
-    if all_sensors {
-        body.used_proximity = (0..body.proximity.len()).collect();
-        body.used_light = (0..body.light_sensors.len()).collect();
-    }
+    let body = if all_sensors {
+        Body::khepera().all_sensors()
+    } else {
+        Body::khepera()
+    };
     let sc = Scenario::builtin(scenario).expect("shipped scenario");
     let (layout, _) = body.layout();
     let headings = body.used_headings();

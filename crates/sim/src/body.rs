@@ -106,6 +106,14 @@ impl Body {
         Ok(b)
     }
 
+    /// The same body with every sensor it has in use (a robot's wire gives
+    /// them all; a link picks its CSs).
+    pub fn all_sensors(mut self) -> Self {
+        self.used_proximity = (0..self.proximity.len()).collect();
+        self.used_light = (0..self.light_sensors.len()).collect();
+        self
+    }
+
     /// The built-in Khepera II (`bodies/khepera.toml`).
     pub fn khepera() -> Self {
         Self::from_toml(include_str!("../../../bodies/khepera.toml")).expect("built-in body")

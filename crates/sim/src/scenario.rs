@@ -118,6 +118,20 @@ impl Scenario {
         Ok(sc)
     }
 
+    /// A built-in scenario by name, or else a scenario TOML file.
+    pub fn named(name_or_file: &str) -> Result<Self, String> {
+        if let Some(s) = Self::builtin(name_or_file) {
+            return Ok(s);
+        }
+        let t = std::fs::read_to_string(name_or_file).map_err(|e| {
+            format!(
+                "scenario {name_or_file}: not a built-in ({}) and not a readable file: {e}",
+                Self::builtin_names().collect::<Vec<_>>().join(", ")
+            )
+        })?;
+        Self::from_toml(&t).map_err(|e| format!("{name_or_file}: {e}"))
+    }
+
     /// A built-in scenario by name (the files under `scenarios/`).
     pub fn builtin(name: &str) -> Option<Self> {
         BUILTIN

@@ -7,13 +7,7 @@ use crate::{Body, Scenario, World};
 use operant_core::Controller;
 use serde::Serialize;
 
-/// Heading error (rad, counter-clockwise positive, in (-pi, pi]) from a pose
-/// to a goal: the target angle the controller is given.
-pub fn heading_error(x: f64, y: f64, theta: f64, goal: [f64; 2]) -> f64 {
-    let bearing = (goal[1] - y).atan2(goal[0] - x);
-    let e = bearing - theta;
-    e.sin().atan2(e.cos())
-}
+pub use operant_core::heading_error;
 
 /// One goal-seeking run.
 #[derive(Debug, Clone, Serialize, PartialEq)]

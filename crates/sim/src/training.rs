@@ -61,8 +61,13 @@ impl Explorer {
         let nodes = ctl.params().nodes;
         world.sense(&mut self.frame);
         self.frame.collision = self.collided || world.at_minimum_range(&self.frame);
-        self.frame.target_angle = ctl.target_angle_for_node(self.node);
-        let cmd = ctl.step(&self.frame).expect("simulated frames are valid");
+        let cmd = if self.forced {
+            ctl.step_node(&self.frame, self.node)
+        } else {
+            self.frame.target_angle = ctl.target_angle_for_node(self.node);
+            ctl.step(&self.frame)
+        }
+        .expect("simulated frames are valid");
         let d = *ctl.diagnostics();
         let in_collision = self.frame.collision;
         if in_collision {
@@ -70,13 +75,7 @@ impl Explorer {
             self.collided = false;
             self.next_node(nodes);
         } else {
-            let (l, r) = if self.forced {
-                let w = ctl.geometry().eq10_angular_velocity(self.node);
-                ctl.wheels().decompose(ctl.wheels().cruise_speed, w)
-            } else {
-                (cmd.wheel_left, cmd.wheel_right)
-            };
-            self.collided = world.drive(l, r);
+            self.collided = world.drive(cmd.wheel_left, cmd.wheel_right);
             self.on_node += 1;
             if self.on_node >= self.time_limit {
                 self.next_node(nodes);

@@ -161,24 +161,13 @@ fn run(cli: Cli) -> Result<(), String> {
             train,
             eval,
         } => {
-            let b = {
-                let mut b = if body == "pioneer" {
-                    operant_sim::Body::pioneer()
-                } else {
-                    operant_sim::Body::khepera()
-                };
-                b.used_proximity = (0..b.proximity.len()).collect();
-                b.used_light = (0..b.light_sensors.len()).collect();
-                b
-            };
-            let sc = match operant_sim::Scenario::builtin(&scenario) {
-                Some(s) => s,
-                None => {
-                    let t = std::fs::read_to_string(&scenario)
-                        .map_err(|e| format!("{scenario}: {e}"))?;
-                    operant_sim::Scenario::from_toml(&t).map_err(|e| format!("{scenario}: {e}"))?
-                }
-            };
+            let b = if body == "pioneer" {
+                operant_sim::Body::pioneer()
+            } else {
+                operant_sim::Body::khepera()
+            }
+            .all_sensors();
+            let sc = operant_sim::Scenario::named(&scenario)?;
             let mut c = Client::open(&o, &robot)?;
             let mut sim = SimRobot::new(b, &sc, seed, operant_core::Params::default().nodes);
             let r = evaluate_train_evaluate(&mut c, &mut sim, train, eval);

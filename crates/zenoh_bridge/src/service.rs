@@ -3,9 +3,9 @@
 //! message to publish. The zenoh layer (`net`) is a thin shell around this.
 
 use crate::messages::{Cmd, ErrorMsg, LayoutDecl, Sense, Status};
-use operant_core::{Controller, Params, SensorLayout, Snapshot, Wheels};
+use operant_core::{Controller, Params, SensorLayout, Wheels};
 use std::collections::BTreeMap;
-use std::path::{Path, PathBuf};
+use std::path::PathBuf;
 
 /// How the service runs.
 #[derive(Debug, Clone)]
@@ -34,15 +34,16 @@ impl Default for Config {
 /// A layout preset: `khepera` (8 IR + 8 light, as the FMUs), `khepera6` (the
 /// paper's six front sensors, as `operant reproduce`), `pioneer` (7 sonars).
 pub fn preset(name: &str) -> Option<(SensorLayout, Wheels)> {
-    let mut b = match name {
+    let b = match name {
         "khepera" | "khepera6" => operant_sim::Body::khepera(),
         "pioneer" => operant_sim::Body::pioneer(),
         _ => return None,
     };
-    if name == "khepera" {
-        b.used_proximity = (0..b.proximity.len()).collect();
-        b.used_light = (0..b.light_sensors.len()).collect();
-    }
+    let b = if name == "khepera" {
+        b.all_sensors()
+    } else {
+        b
+    };
     Some(b.layout())
 }
 
@@ -201,27 +202,13 @@ impl Service {
                 });
             }
         };
-        let mut frame = s.frame();
-        if let Some(k) = s.explore_node {
-            if k >= r.ctl.params().nodes {
-                r.malformed += 1;
-                return Answer::Error(ErrorMsg {
-                    seq: Some(s.seq),
-                    error: format!(
-                        "explore_node {k}: the map has {} nodes",
-                        r.ctl.params().nodes
-                    ),
-                });
-            }
-            frame.target_angle = r.ctl.target_angle_for_node(k);
-        }
-        match r.ctl.step(&frame) {
-            Ok(mut c) => {
-                if let Some(k) = s.explore_node {
-                    let w = r.ctl.geometry().eq10_angular_velocity(k);
-                    (c.wheel_left, c.wheel_right) =
-                        r.ctl.wheels().decompose(r.ctl.wheels().cruise_speed, w);
-                }
+        let frame = s.frame();
+        let result = match s.explore_node {
+            Some(k) => r.ctl.step_node(&frame, k),
+            None => r.ctl.step(&frame),
+        };
+        match result {
+            Ok(c) => {
                 r.frames += 1;
                 r.collisions += u64::from(r.ctl.diagnostics().collision_ucs);
                 r.last_seq = s.seq;
@@ -320,27 +307,4 @@ impl Service {
     }
 }
 
-/// Write a snapshot atomically: a temporary file, fsync, rename, fsync of the
-/// directory; a crash at any moment leaves the old file or the new one.
-pub fn save(path: &Path, s: &Snapshot) -> Result<(), String> {
-    use std::io::Write;
-    let dir = path.parent().unwrap_or(Path::new("."));
-    std::fs::create_dir_all(dir).map_err(|e| format!("{}: {e}", dir.display()))?;
-    let tmp = path.with_extension("json.tmp");
-    let text = serde_json::to_vec(s).map_err(|e| e.to_string())?;
-    let mut f = std::fs::File::create(&tmp).map_err(|e| format!("{}: {e}", tmp.display()))?;
-    f.write_all(&text)
-        .and_then(|()| f.sync_all())
-        .map_err(|e| format!("{}: {e}", tmp.display()))?;
-    std::fs::rename(&tmp, path).map_err(|e| format!("{}: {e}", path.display()))?;
-    if let Ok(d) = std::fs::File::open(dir) {
-        let _ = d.sync_all();
-    }
-    Ok(())
-}
-
-/// Read a snapshot.
-pub fn load(path: &Path) -> Result<Snapshot, String> {
-    let text = std::fs::read(path).map_err(|e| format!("{}: {e}", path.display()))?;
-    serde_json::from_slice(&text).map_err(|e| format!("{}: {e}", path.display()))
-}
+pub use operant_store::{load, save};

@@ -26,9 +26,7 @@ fn a_sim_robot_learns_to_avoid_obstacles_through_the_service() {
         connect: vec![format!("tcp/127.0.0.1:{port}")],
         ..Options::default()
     };
-    let mut body = operant_sim::Body::khepera();
-    body.used_proximity = (0..8).collect();
-    body.used_light = (0..8).collect();
+    let body = operant_sim::Body::khepera().all_sensors();
     let sc = operant_sim::Scenario::builtin("khepera_cluttered").unwrap();
     let mut c = Client::open(&client_opts, "k1").unwrap();
     // Subscriptions take a moment to reach the other side.

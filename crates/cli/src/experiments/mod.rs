@@ -44,12 +44,8 @@ impl Robot {
 
     /// Its body and arena as `ctx` asks for them.
     pub fn setup_for(self, ctx: &Ctx) -> (Body, Scenario) {
-        let (mut b, s) = self.setup();
-        if ctx.all_sensors {
-            b.used_proximity = (0..b.proximity.len()).collect();
-            b.used_light = (0..b.light_sensors.len()).collect();
-        }
-        (b, s)
+        let (b, s) = self.setup();
+        (if ctx.all_sensors { b.all_sensors() } else { b }, s)
     }
 
     /// Lower-case name.

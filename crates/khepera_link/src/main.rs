@@ -1,0 +1,257 @@
+//! `khepera-link`: drive a Khepera with the learning controller, or serve a
+//! virtual one (`khepera-link simulate`).
+
+use clap::{Parser, Subcommand};
+use khepera_link::robot::{Config, Khepera};
+use khepera_link::serve::{self, Faults};
+use khepera_link::virtual_robot::VirtualKhepera;
+use operant_link::transport::{self, Serial};
+use operant_link::{Address, Defaults, LinkArgs, Signals};
+use serialport::SerialPort as _;
+use std::path::PathBuf;
+use std::process::ExitCode;
+use std::time::{Duration, Instant};
+
+#[derive(Parser)]
+#[command(
+    name = "khepera-link",
+    version,
+    about = "Drive a Khepera over its serial protocol with the operant learning controller",
+    args_conflicts_with_subcommands = true,
+    subcommand_negates_reqs = true
+)]
+struct Cli {
+    #[command(subcommand)]
+    command: Option<Sub>,
+    /// The robot: serial:/dev/ttyUSB0[:BAUD] (9600 8N2 by default) or tcp:HOST:PORT.
+    #[arg(required = true)]
+    address: Option<String>,
+    /// Proximity sensors used as CSs (N's indices; the paper: the six front ones).
+    #[arg(long, value_delimiter = ',', default_value = "0,1,2,3,4,5")]
+    proximity: Vec<usize>,
+    /// Light sensors used as CSs (O's indices); `none` to skip O.
+    #[arg(long, default_value = "0,1,2,3,4,5")]
+    light: String,
+    /// Also count a proximity reading at or above this as a collision (off by
+    /// default: contact shows as stalled wheels, the simulator's UCS; an IR
+    /// threshold fires before contact and, measured, slows learning).
+    #[arg(long)]
+    collision_ir: Option<u16>,
+    /// Largest wheel speed sent, units of 8 mm/s.
+    #[arg(long, default_value_t = 127)]
+    max_speed: i32,
+    /// Reply timeout (each request; retried twice before the link fails).
+    #[arg(long, default_value = "200ms", value_parser = operant_link::options::parse_duration)]
+    timeout: Duration,
+    #[command(flatten)]
+    link: LinkArgs,
+}
+
+#[derive(Subcommand)]
+enum Sub {
+    /// A virtual Khepera II that speaks the protocol, backed by the simulator.
+    Simulate(SimArgs),
+}
+
+#[derive(clap::Args)]
+struct SimArgs {
+    /// Serve on a new pty (its path is printed as `pty PATH`).
+    #[arg(long, conflicts_with = "tcp")]
+    pty: bool,
+    /// Serve on TCP: PORT (on 127.0.0.1) or HOST:PORT; printed as `tcp HOST:PORT`.
+    #[arg(long)]
+    tcp: Option<String>,
+    /// Emulated line rate, baud (0: none).
+    #[arg(long, default_value_t = 9600)]
+    baud: u32,
+    /// Each D command advances the world one period (deterministic; for tests),
+    /// instead of the world running in real time.
+    #[arg(long)]
+    lockstep: bool,
+    /// Scenario: a built-in name or a TOML file.
+    #[arg(long, default_value = "khepera_cluttered")]
+    scenario: String,
+    /// Seed of the start pose and the noise.
+    #[arg(long, default_value_t = 1)]
+    seed: u64,
+    /// Write the ground truth (steps, contact steps, last command) as JSON on exit.
+    #[arg(long)]
+    stats: Option<PathBuf>,
+    /// Fault: stop answering after N commands.
+    #[arg(long)]
+    fault_mute_after: Option<u64>,
+    /// Fault: noise on the line every N replies.
+    #[arg(long)]
+    fault_garbage_every: Option<u64>,
+    /// Fault: echo every command before replying.
+    #[arg(long)]
+    fault_echo: bool,
+}
+
+const DEFAULTS: Defaults = Defaults {
+    name: "khepera-link",
+    period: Duration::from_millis(100),
+    // The simulator's get-free: back off a body diameter (70 mm).
+    escape_back: 0.07,
+    // About the time to cross a 0.6 m x 0.6 m arena's diagonal at 4 cm/s.
+    node_time: 20.0,
+};
+
+fn main() -> ExitCode {
+    let cli = Cli::parse();
+    let code = match cli.command {
+        Some(Sub::Simulate(s)) => simulate(&s).map_or_else(
+            |e| {
+                eprintln!("khepera-link simulate: {e}");
+                1
+            },
+            |()| 0,
+        ),
+        None => drive(&cli),
+    };
+    ExitCode::from(code as u8)
+}
+
+fn drive(cli: &Cli) -> i32 {
+    let fail = |m: String| {
+        eprintln!("khepera-link: {m}");
+        2
+    };
+    let Some(address) = &cli.address else {
+        return fail("no address".into());
+    };
+    let addr: Address = match address.parse() {
+        Ok(a) => a,
+        Err(e) => return fail(e),
+    };
+    let light = if cli.light == "none" {
+        vec![]
+    } else {
+        match cli
+            .light
+            .split(',')
+            .map(|s| s.trim().parse::<usize>())
+            .collect::<Result<Vec<_>, _>>()
+        {
+            Ok(v) => v,
+            Err(_) => return fail(format!("--light {:?}: indices 0 to 7, or none", cli.light)),
+        }
+    };
+    let behaviour = match cli.link.behaviour() {
+        Ok(b) => b,
+        Err(e) => return fail(e),
+    };
+    let cfg = Config {
+        proximity: cli.proximity.clone(),
+        light,
+        collision_ir: cli.collision_ir,
+        max_units: cli.max_speed.clamp(1, 127),
+        timeout: cli.timeout.as_secs_f64(),
+        odometry: matches!(behaviour, operant_link::behaviour::Behaviour::Goal { .. }),
+        ..Config::default()
+    };
+    if let Err(e) = cfg.validate() {
+        return fail(e);
+    }
+    let signals = match Signals::install() {
+        Ok(s) => s,
+        Err(e) => return fail(e.to_string()),
+    };
+    let port = match transport::open(
+        &addr,
+        Serial {
+            default_baud: 9600,
+            two_stop_bits: true,
+        },
+    ) {
+        Ok(p) => p,
+        Err(e) => {
+            eprintln!("khepera-link: {e}");
+            return 1;
+        }
+    };
+    let mut robot = Khepera::new(port, cfg);
+    if let Err(e) = robot.version() {
+        eprintln!("khepera-link: {addr}: the robot does not answer B: {e}");
+        return 1;
+    }
+    let summary = operant_link::run(&mut robot, &cli.link, &DEFAULTS, &signals);
+    operant_link::finish(&summary, &cli.link)
+}
+
+fn simulate(s: &SimArgs) -> Result<(), String> {
+    let scenario = operant_sim::Scenario::named(&s.scenario)?;
+    let mut robot = VirtualKhepera::new(&scenario, s.seed, s.lockstep);
+    let opts = serve::Options {
+        baud: s.baud,
+        faults: Faults {
+            mute_after: s.fault_mute_after,
+            garbage_every: s.fault_garbage_every,
+            echo: s.fault_echo,
+        },
+    };
+    let signals = Signals::install().map_err(|e| e.to_string())?;
+    let stop = || signals.raised();
+    let epoch = Instant::now();
+    let result = if let Some(t) = &s.tcp {
+        let bind = if t.contains(':') {
+            t.clone()
+        } else {
+            format!("127.0.0.1:{t}")
+        };
+        let l = std::net::TcpListener::bind(&bind).map_err(|e| format!("{bind}: {e}"))?;
+        l.set_nonblocking(true).map_err(|e| e.to_string())?;
+        println!("tcp {}", l.local_addr().map_err(|e| e.to_string())?);
+        flush_stdout();
+        loop {
+            if stop() {
+                break Ok(());
+            }
+            match l.accept() {
+                Ok((c, peer)) => {
+                    let _ = c.set_nonblocking(false);
+                    let mut p = transport::from_tcp(c, peer.to_string());
+                    if let Err(e) = serve::session(p.as_mut(), &mut robot, &opts, epoch, &stop) {
+                        eprintln!("khepera-link simulate: {peer}: {e}");
+                    }
+                }
+                Err(e) if e.kind() == std::io::ErrorKind::WouldBlock => {
+                    std::thread::sleep(Duration::from_millis(20));
+                }
+                Err(e) => break Err(e.to_string()),
+            }
+        }
+    } else if s.pty {
+        let (master, slave) = serialport::TTYPort::pair().map_err(|e| format!("pty: {e}"))?;
+        let name = slave.name().unwrap_or_default();
+        println!("pty {name}");
+        flush_stdout();
+        let mut p = transport::from_serial(Box::new(master), "pty");
+        // The slave stays open here so the master never reads end-of-file
+        // between clients.
+        let r =
+            serve::session(p.as_mut(), &mut robot, &opts, epoch, &stop).map_err(|e| e.to_string());
+        drop(slave);
+        r
+    } else {
+        Err("give --pty or --tcp PORT".into())
+    };
+    eprintln!(
+        "khepera-link simulate: {} steps, {} in contact, {} commands, {} malformed; last command {:?}",
+        robot.truth.steps,
+        robot.truth.contact_steps,
+        robot.truth.commands,
+        robot.truth.malformed,
+        robot.truth.last_command
+    );
+    if let Some(p) = &s.stats {
+        let text = serde_json::to_vec_pretty(&robot.truth).map_err(|e| e.to_string())?;
+        operant_store::write_atomic(p, &text)?;
+    }
+    result
+}
+
+fn flush_stdout() {
+    use std::io::Write;
+    let _ = std::io::stdout().flush();
+}

@@ -1,0 +1,80 @@
+//! Where the controller runs: embedded in this process (the default), or
+//! remotely in an operant-zenoh service (`--zenoh`), on its key space.
+
+use crate::LinkError;
+use operant_core::{Controller, SensorFrame, Snapshot};
+
+/// What the loop needs back from a controller step.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Command {
+    /// Left wheel, m/s.
+    pub left: f64,
+    /// Right wheel, m/s.
+    pub right: f64,
+    /// The map's angular velocity (eq 10), rad/s.
+    pub omega: f64,
+    /// The collision UCS fired (its onset).
+    pub collision_ucs: Option<bool>,
+}
+
+/// The controller.
+pub enum Brain {
+    /// In this process.
+    Embedded(Box<Controller>),
+    /// In an operant-zenoh service.
+    #[cfg(feature = "zenoh")]
+    Remote(Box<crate::remote::Remote>),
+}
+
+impl Brain {
+    /// Angular-map nodes (explore cycles through them).
+    pub fn nodes(&self) -> usize {
+        match self {
+            Brain::Embedded(c) => c.params().nodes,
+            #[cfg(feature = "zenoh")]
+            Brain::Remote(r) => r.nodes,
+        }
+    }
+
+    /// One controller cycle; `node`: section 5's turned-on node.
+    pub fn step(&mut self, frame: &SensorFrame, node: Option<usize>) -> Result<Command, LinkError> {
+        match self {
+            Brain::Embedded(c) => {
+                let cmd = match node {
+                    Some(k) => c.step_node(frame, k),
+                    None => c.step(frame),
+                }
+                .map_err(|e| LinkError::Config(format!("controller: {e}")))?;
+                Ok(Command {
+                    left: cmd.wheel_left,
+                    right: cmd.wheel_right,
+                    omega: cmd.omega,
+                    collision_ucs: Some(c.diagnostics().collision_ucs),
+                })
+            }
+            #[cfg(feature = "zenoh")]
+            Brain::Remote(r) => r.step(frame, node),
+        }
+    }
+
+    /// Learning on or off.
+    pub fn set_learning(&mut self, on: bool) -> Result<(), LinkError> {
+        match self {
+            Brain::Embedded(c) => {
+                c.set_learning(on);
+                Ok(())
+            }
+            #[cfg(feature = "zenoh")]
+            Brain::Remote(r) => r.set_learning(on),
+        }
+    }
+
+    /// The learned state to save (embedded only: a remote service keeps its own).
+    pub fn snapshot(&self) -> Option<Snapshot> {
+        match self {
+            Brain::Embedded(c) => Some(c.snapshot()),
+            #[cfg(feature = "zenoh")]
+            Brain::Remote(_) => None,
+        }
+    }
+}

@@ -1,0 +1,353 @@
+//! The control loop every link runs: read a frame, plan the behaviour's
+//! cycle, step the controller, drive, at a set period; save the learned
+//! state; and whatever ends the loop (the end of the run, Ctrl-C, SIGTERM,
+//! a link error, a timeout), send a stop last and say why.
+
+use crate::LinkError;
+use crate::behaviour::{ExploreConfig, Plan, State};
+use crate::brain::Brain;
+use crate::options::LinkArgs;
+use crate::robot::{Reading, Robot};
+use crate::stats::{Series, Summary};
+use operant_core::{Controller, Params, SensorFrame};
+use std::sync::Arc;
+use std::sync::atomic::{AtomicBool, Ordering};
+use std::time::{Duration, Instant};
+
+/// Each link's defaults for what depends on the robot's size and speed.
+#[derive(Debug, Clone, Copy)]
+pub struct Defaults {
+    /// The link binary's name, for messages.
+    pub name: &'static str,
+    /// Control period.
+    pub period: Duration,
+    /// Explore: distance backed off after a collision, m (the simulator's: a body diameter).
+    pub escape_back: f64,
+    /// Explore: seconds a node stays on without a collision.
+    pub node_time: f64,
+}
+
+/// Why the loop ended.
+#[derive(Debug, Clone, PartialEq)]
+pub enum Cause {
+    /// `--steps`, `--collisions` or the goal: a normal exit.
+    Finished(String),
+    /// SIGINT (Ctrl-C).
+    Interrupted,
+    /// SIGTERM.
+    Terminated,
+    /// The link failed.
+    Error(LinkError),
+}
+
+impl Cause {
+    /// The process exit code: 0 for a normal exit, 130 and 143 for the
+    /// signals (128 + signal number, the shell's convention), 2 for a
+    /// configuration error, 1 for a link failure.
+    pub fn exit_code(&self) -> i32 {
+        match self {
+            Cause::Finished(_) => 0,
+            Cause::Interrupted => 130,
+            Cause::Terminated => 143,
+            Cause::Error(LinkError::Config(_)) => 2,
+            Cause::Error(_) => 1,
+        }
+    }
+}
+
+impl std::fmt::Display for Cause {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        match self {
+            Cause::Finished(m) => write!(f, "finished: {m}"),
+            Cause::Interrupted => write!(f, "interrupted (SIGINT)"),
+            Cause::Terminated => write!(f, "terminated (SIGTERM)"),
+            Cause::Error(e) => write!(f, "{e}"),
+        }
+    }
+}
+
+/// SIGINT and SIGTERM as flags the loop polls (no work in the handler).
+pub struct Signals {
+    int: Arc<AtomicBool>,
+    term: Arc<AtomicBool>,
+}
+
+impl Signals {
+    /// Register the handlers.
+    pub fn install() -> Result<Self, LinkError> {
+        let (int, term) = (
+            Arc::new(AtomicBool::new(false)),
+            Arc::new(AtomicBool::new(false)),
+        );
+        for (sig, flag) in [
+            (signal_hook::consts::SIGINT, &int),
+            (signal_hook::consts::SIGTERM, &term),
+        ] {
+            signal_hook::flag::register(sig, Arc::clone(flag))
+                .map_err(|e| LinkError::Config(format!("signal handler: {e}")))?;
+        }
+        Ok(Self { int, term })
+    }
+
+    /// Flags not tied to process signals (tests).
+    pub fn none() -> Self {
+        Self {
+            int: Arc::new(AtomicBool::new(false)),
+            term: Arc::new(AtomicBool::new(false)),
+        }
+    }
+
+    /// The interrupt flag, to raise from elsewhere.
+    pub fn interrupt_flag(&self) -> Arc<AtomicBool> {
+        Arc::clone(&self.int)
+    }
+
+    /// True once SIGINT or SIGTERM arrived.
+    pub fn raised(&self) -> bool {
+        self.pending().is_some()
+    }
+
+    fn pending(&self) -> Option<Cause> {
+        if self.int.load(Ordering::Relaxed) {
+            Some(Cause::Interrupted)
+        } else if self.term.load(Ordering::Relaxed) {
+            Some(Cause::Terminated)
+        } else {
+            None
+        }
+    }
+}
+
+/// Build the controller the options ask for: `--weights` when the file
+/// exists (its layout must be this robot's), else fresh from `--params`.
+pub fn embedded(robot: &dyn Robot, args: &LinkArgs) -> Result<Controller, LinkError> {
+    let (layout, wheels) = robot.layout();
+    if let Some(w) = &args.weights
+        && w.exists()
+    {
+        let s = operant_store::load(w).map_err(LinkError::Config)?;
+        if s.layout != layout {
+            return Err(LinkError::Config(format!(
+                "{}: learned with {} proximity and {} light CSs of other polarities; this robot has {} and {}",
+                w.display(),
+                s.layout.proximity.len(),
+                s.layout.light.len(),
+                layout.proximity.len(),
+                layout.light.len()
+            )));
+        }
+        return Controller::from_snapshot(s)
+            .map_err(|e| LinkError::Config(format!("{}: {e}", w.display())));
+    }
+    let params = match &args.params {
+        Some(p) => operant_store::load_params(p).map_err(LinkError::Config)?,
+        None => Params::default(),
+    };
+    Controller::new(params, layout, wheels).map_err(|e| LinkError::Config(e.to_string()))
+}
+
+/// The brain the options ask for.
+pub fn brain(robot: &dyn Robot, args: &LinkArgs) -> Result<Brain, LinkError> {
+    if args.zenoh {
+        #[cfg(feature = "zenoh")]
+        {
+            if args.weights.is_some() {
+                return Err(LinkError::Config(
+                    "--weights with --zenoh: the service keeps the learned state (its --state-dir)"
+                        .into(),
+                ));
+            }
+            let params = match &args.params {
+                Some(p) => operant_store::load_params(p).map_err(LinkError::Config)?,
+                None => Params::default(),
+            };
+            let (layout, wheels) = robot.layout();
+            let o = operant_zenoh::net::Options {
+                prefix: args.zenoh_prefix.clone(),
+                config_file: args.zenoh_config.clone(),
+                listen: args.zenoh_listen.clone(),
+                connect: args.zenoh_connect.clone(),
+                ..Default::default()
+            };
+            let r = crate::remote::Remote::open(
+                &o,
+                &args.robot_id,
+                layout,
+                wheels,
+                params.nodes,
+                Duration::from_secs(2),
+            )?;
+            return Ok(Brain::Remote(Box::new(r)));
+        }
+        #[cfg(not(feature = "zenoh"))]
+        return Err(LinkError::Config(
+            "--zenoh: this build has no zenoh (feature `zenoh`)".into(),
+        ));
+    }
+    Ok(Brain::Embedded(Box::new(embedded(robot, args)?)))
+}
+
+/// Run the loop until something ends it; the robot is stopped on the way out.
+pub fn run(robot: &mut dyn Robot, args: &LinkArgs, d: &Defaults, signals: &Signals) -> Summary {
+    let behaviour = args.behaviour().map_err(LinkError::Config);
+    let mut brain = behaviour.clone().and_then(|_| brain(robot, args));
+    if let Ok(b) = &mut brain
+        && let Err(e) = b.set_learning(args.learn)
+    {
+        brain = Err(e);
+    }
+    let mut s = Summary {
+        link: d.name.into(),
+        behaviour: args.behaviour.join(" "),
+        learning: args.learn,
+        cycles: 0,
+        period: Default::default(),
+        busy: Default::default(),
+        collision_cycles: 0,
+        collision_events: 0,
+        wire: Default::default(),
+        bytes_per_cycle: 0.0,
+        cause: String::new(),
+        exit_code: 0,
+    };
+    let cause = match (behaviour, brain) {
+        (Ok(b), Ok(mut brain)) => {
+            let c = cycles(robot, &mut brain, b, args, d, signals, &mut s);
+            if let Some(w) = &args.weights
+                && let Some(snap) = brain.snapshot()
+                && let Err(e) = operant_store::save(w, &snap)
+            {
+                eprintln!("{}: could not save {}: {e}", d.name, w.display());
+            }
+            c
+        }
+        (Err(e), _) | (_, Err(e)) => Cause::Error(e),
+    };
+    // The fail-safe: whatever ended the loop, a stop goes out last.
+    let stopped = robot.stop();
+    s.wire = robot.counters();
+    s.bytes_per_cycle = if s.cycles > 0 {
+        (s.wire.bytes_out + s.wire.bytes_in) as f64 / s.cycles as f64
+    } else {
+        0.0
+    };
+    s.exit_code = cause.exit_code();
+    s.cause = match &stopped {
+        Ok(()) => format!("{cause}; stop sent"),
+        Err(e) => format!("{cause}; the stop could not be confirmed: {e}"),
+    };
+    if stopped.is_err() && s.exit_code == 0 {
+        s.exit_code = 1;
+    }
+    s
+}
+
+fn cycles(
+    robot: &mut dyn Robot,
+    brain: &mut Brain,
+    behaviour: crate::behaviour::Behaviour,
+    args: &LinkArgs,
+    d: &Defaults,
+    signals: &Signals,
+    s: &mut Summary,
+) -> Cause {
+    let period = args.period.unwrap_or(d.period);
+    let (_, wheels) = robot.layout();
+    let tick = period.as_secs_f64().max(1e-3);
+    let speed = wheels.cruise_speed.abs().max(1e-3);
+    let explore = ExploreConfig {
+        node_cycles: (args.node_time.unwrap_or(d.node_time) / tick).ceil() as usize,
+        back_cycles: (args.escape_back.unwrap_or(d.escape_back) / (speed * tick)).ceil() as usize,
+        // Turning in place at +-speed: omega = 2 speed / base.
+        half_turn_cycles: (std::f64::consts::PI / (2.0 * speed / wheels.base * tick)).ceil()
+            as usize,
+        speed,
+        seed: args.seed,
+    };
+    let mut state = State::new(behaviour, explore, brain.nodes(), args.goal_tolerance);
+    let mut reading = Reading::default();
+    let mut frame = SensorFrame::default();
+    let (mut periods, mut busy) = (Series::default(), Series::default());
+    let mut last_collision = false;
+    let mut last_save = Instant::now();
+    let mut cycle_start = Instant::now();
+    let mut previous_start: Option<Instant> = None;
+    let cause = loop {
+        if let Some(c) = signals.pending() {
+            break c;
+        }
+        if let Some(n) = args.steps
+            && s.cycles >= n
+        {
+            break Cause::Finished(format!("{n} cycles"));
+        }
+        if let Some(n) = args.collisions
+            && s.collision_events >= n
+        {
+            break Cause::Finished(format!("{n} collisions"));
+        }
+        if let Some(p) = previous_start {
+            periods.push(cycle_start.duration_since(p).as_secs_f64());
+        }
+        previous_start = Some(cycle_start);
+        if let Err(e) = robot.read(&mut reading) {
+            break Cause::Error(e);
+        }
+        s.cycles += 1;
+        s.collision_cycles += u64::from(reading.collision);
+        s.collision_events += u64::from(reading.collision && !last_collision);
+        last_collision = reading.collision;
+        let wheels_out = match state.plan(&reading) {
+            Err(e) => break Cause::Error(LinkError::Config(e)),
+            Ok(Plan::Done) => break Cause::Finished("goal reached".into()),
+            Ok(Plan::Move(l, r)) => (l, r),
+            Ok(Plan::Control {
+                target_angle,
+                node,
+                escape,
+            }) => {
+                frame.proximity.clone_from(&reading.proximity);
+                frame.light.clone_from(&reading.light);
+                frame.collision = reading.collision;
+                frame.target_angle = target_angle;
+                match brain.step(&frame, node) {
+                    Ok(c) => escape.unwrap_or((c.left, c.right)),
+                    Err(e) => break Cause::Error(e),
+                }
+            }
+        };
+        let sent = if args.dry_run {
+            println!("{}", robot.describe_drive(wheels_out.0, wheels_out.1));
+            Ok(())
+        } else {
+            robot.drive(wheels_out.0, wheels_out.1)
+        };
+        if let Err(e) = sent {
+            break Cause::Error(e);
+        }
+        if args.save_every > 0.0
+            && last_save.elapsed().as_secs_f64() >= args.save_every
+            && let (Some(w), Some(snap)) = (&args.weights, brain.snapshot())
+        {
+            if let Err(e) = operant_store::save(w, &snap) {
+                eprintln!("{}: could not save {}: {e}", d.name, w.display());
+            }
+            last_save = Instant::now();
+        }
+        busy.push(cycle_start.elapsed().as_secs_f64());
+        if !args.free_run {
+            let due = cycle_start + period;
+            // Sleep in short slices so a signal ends the wait promptly.
+            while let Some(left) = due.checked_duration_since(Instant::now()) {
+                if left.is_zero() || signals.pending().is_some() {
+                    break;
+                }
+                std::thread::sleep(left.min(Duration::from_millis(10)));
+            }
+        }
+        cycle_start = Instant::now();
+    };
+    s.period = periods.timing();
+    s.busy = busy.timing();
+    cause
+}

@@ -1,0 +1,73 @@
+//! The controller in an operant-zenoh service: frames go out on
+//! `<prefix>/<robot>/sense` (the first declares the layout), commands come
+//! back on `<prefix>/<robot>/cmd`, matched by `seq`; learning is switched
+//! through the `control` queryable.
+
+use crate::LinkError;
+use crate::brain::Command;
+use operant_core::{SensorFrame, SensorLayout, Wheels};
+use operant_zenoh::messages::{LayoutDecl, Sense};
+use operant_zenoh::net::Options;
+use operant_zenoh::robot::Client;
+
+/// A connection to the service for one robot.
+pub struct Remote {
+    client: Client,
+    declare: Option<LayoutDecl>,
+    /// Map nodes (from the Params the link was started with).
+    pub nodes: usize,
+    time: f64,
+}
+
+impl Remote {
+    /// Connect as `robot` with this layout.
+    pub fn open(
+        o: &Options,
+        robot: &str,
+        layout: SensorLayout,
+        wheels: Wheels,
+        nodes: usize,
+        timeout: std::time::Duration,
+    ) -> Result<Self, LinkError> {
+        let mut client = Client::open(o, robot).map_err(LinkError::Remote)?;
+        client.timeout = timeout;
+        Ok(Self {
+            client,
+            declare: Some(LayoutDecl::Full { layout, wheels }),
+            nodes,
+            time: 0.0,
+        })
+    }
+
+    pub(crate) fn step(
+        &mut self,
+        f: &SensorFrame,
+        node: Option<usize>,
+    ) -> Result<Command, LinkError> {
+        self.time += 1.0;
+        let sense = Sense {
+            seq: 0,
+            time: self.time,
+            proximity: f.proximity.clone(),
+            light: f.light.clone(),
+            collision: f.collision,
+            target_angle: f.target_angle,
+            explore_node: node,
+            layout: self.declare.take(),
+        };
+        let c = self.client.exchange(sense).map_err(LinkError::Remote)?;
+        Ok(Command {
+            left: c.wheel_left,
+            right: c.wheel_right,
+            omega: c.omega,
+            collision_ucs: None,
+        })
+    }
+
+    pub(crate) fn set_learning(&mut self, on: bool) -> Result<(), LinkError> {
+        self.client
+            .control(if on { "learn_on" } else { "learn_off" })
+            .map(|_| ())
+            .map_err(LinkError::Remote)
+    }
+}
