@@ -17,6 +17,8 @@ pub struct Remote {
     /// Map nodes (from the Params the link was started with).
     pub nodes: usize,
     time: f64,
+    /// Learning on or off, sent once the service knows the robot (after its first frame).
+    learning: Option<bool>,
 }
 
 impl Remote {
@@ -36,6 +38,7 @@ impl Remote {
             declare: Some(LayoutDecl::Full { layout, wheels }),
             nodes,
             time: 0.0,
+            learning: None,
         })
     }
 
@@ -56,6 +59,9 @@ impl Remote {
             layout: self.declare.take(),
         };
         let c = self.client.exchange(sense).map_err(LinkError::Remote)?;
+        if let Some(on) = self.learning.take() {
+            self.send_learning(on)?;
+        }
         Ok(Command {
             left: c.wheel_left,
             right: c.wheel_right,
@@ -64,7 +70,17 @@ impl Remote {
         })
     }
 
+    /// The service creates a robot's controller with its first frame, so the
+    /// switch waits for it (that one frame learns as the service's default).
     pub(crate) fn set_learning(&mut self, on: bool) -> Result<(), LinkError> {
+        if self.declare.is_some() {
+            self.learning = Some(on);
+            return Ok(());
+        }
+        self.send_learning(on)
+    }
+
+    fn send_learning(&mut self, on: bool) -> Result<(), LinkError> {
         self.client
             .control(if on { "learn_on" } else { "learn_off" })
             .map(|_| ())

@@ -1,0 +1,276 @@
+//! khepera-link against the virtual Khepera on a pty: learning through the
+//! wire protocol (Fig 11's bar), determinism, and the faults the issue names.
+
+use std::io::{BufRead, BufReader};
+use std::path::{Path, PathBuf};
+use std::process::{Child, Command, Stdio};
+use std::time::{Duration, Instant};
+
+const BIN: &str = env!("CARGO_BIN_EXE_khepera-link");
+
+/// A running `khepera-link simulate --pty` and the pty it serves.
+struct Sim {
+    child: Child,
+    pty: String,
+    stats: PathBuf,
+}
+
+impl Sim {
+    fn start(dir: &Path, seed: u64, extra: &[&str]) -> Sim {
+        let stats = dir.join(format!("truth-{seed}-{}.json", extra.len()));
+        let mut child = Command::new(BIN)
+            .args(["simulate", "--pty", "--seed", &seed.to_string()])
+            .arg("--stats")
+            .arg(&stats)
+            .args(extra)
+            .stdout(Stdio::piped())
+            .stderr(Stdio::null())
+            .spawn()
+            .unwrap();
+        let mut line = String::new();
+        BufReader::new(child.stdout.take().unwrap())
+            .read_line(&mut line)
+            .unwrap();
+        let pty = line
+            .trim()
+            .strip_prefix("pty ")
+            .expect("pty line")
+            .to_string();
+        Sim { child, pty, stats }
+    }
+
+    /// Stop it (SIGTERM) and read its ground truth.
+    fn finish(mut self) -> serde_json::Value {
+        signal(&self.child, "TERM");
+        self.child.wait().unwrap();
+        serde_json::from_slice(&std::fs::read(&self.stats).unwrap()).unwrap()
+    }
+}
+
+fn signal(c: &Child, sig: &str) {
+    Command::new("kill")
+        .args([&format!("-{sig}"), &c.id().to_string()])
+        .status()
+        .unwrap();
+}
+
+/// Run the link to completion: (exit code, stderr).
+fn link(pty: &str, args: &[&str]) -> (i32, String) {
+    let out = Command::new(BIN)
+        .arg(format!("serial:{pty}"))
+        .args(args)
+        .output()
+        .unwrap();
+    (
+        out.status.code().unwrap_or(-1),
+        String::from_utf8_lossy(&out.stderr).into_owned(),
+    )
+}
+
+/// One phase on a fresh virtual robot: the steps it spent in contact.
+fn phase(dir: &Path, seed: u64, args: &[&str]) -> u64 {
+    let sim = Sim::start(dir, seed, &["--lockstep", "--baud", "0"]);
+    let (code, err) = link(&sim.pty, args);
+    assert_eq!(code, 0, "{err}");
+    sim.finish()["contact_steps"].as_u64().unwrap()
+}
+
+#[test]
+fn fig11_the_khepera_learns_to_avoid_obstacles_through_the_wire_protocol() {
+    // The simulator's bar (crates/cli/tests/bars.rs): untrained, a run of 500
+    // steps is nearly all collision; after training, the median of 5 trials is
+    // at most 10. Here every frame and command crosses the protocol on a pty.
+    let dir = tempfile::tempdir().unwrap();
+    let mut before = vec![];
+    let mut after = vec![];
+    for trial in 0..5u64 {
+        let w = dir.path().join(format!("w{trial}.json"));
+        let w = w.to_str().unwrap();
+        let eval = ["wander", "--learn", "off", "--free-run", "--steps", "500"];
+        before.push(phase(dir.path(), 111 + trial, &eval));
+        let seed = (11 + trial).to_string();
+        phase(
+            dir.path(),
+            11 + trial,
+            &[
+                "explore",
+                "--free-run",
+                "--collisions",
+                "40",
+                "--seed",
+                &seed,
+                "--weights",
+                w,
+            ],
+        );
+        let mut eval_w = eval.to_vec();
+        eval_w.extend(["--weights", w]);
+        after.push(phase(dir.path(), 111 + trial, &eval_w));
+    }
+    let median = |v: &mut Vec<u64>| {
+        v.sort_unstable();
+        v[v.len() / 2]
+    };
+    eprintln!(
+        "collision steps per 500: untrained {before:?}, after 40 training collisions {after:?}"
+    );
+    let (b, a) = (median(&mut before.clone()), median(&mut after.clone()));
+    assert!(b >= 400, "untrained collision steps {before:?}");
+    assert!(
+        a <= 10,
+        "trained collision steps {after:?} (untrained {before:?})"
+    );
+}
+
+#[test]
+fn the_same_seeds_give_the_same_learned_weights_bit_for_bit() {
+    let dir = tempfile::tempdir().unwrap();
+    let run = |name: &str| {
+        let w = dir.path().join(name);
+        phase(
+            dir.path(),
+            21,
+            &[
+                "explore",
+                "--free-run",
+                "--collisions",
+                "10",
+                "--seed",
+                "4",
+                "--weights",
+                w.to_str().unwrap(),
+            ],
+        );
+        std::fs::read(w).unwrap()
+    };
+    let (a, b) = (run("a.json"), run("b.json"));
+    assert!(!a.is_empty());
+    assert!(a == b, "two identical runs learned different weights");
+}
+
+#[test]
+fn a_robot_that_stops_answering_ends_the_link_within_a_second_with_a_clear_message() {
+    let dir = tempfile::tempdir().unwrap();
+    let sim = Sim::start(
+        dir.path(),
+        1,
+        &["--lockstep", "--baud", "0", "--fault-mute-after", "200"],
+    );
+    let t = Instant::now();
+    let (code, err) = link(&sim.pty, &["--free-run"]);
+    let took = t.elapsed();
+    sim.finish();
+    assert_ne!(code, 0);
+    assert!(err.contains("timeout: no valid reply"), "{err}");
+    assert!(err.contains("the stop could not be confirmed"), "{err}");
+    // 200 commands take well under 100 ms here; the rest is the timeout.
+    assert!(took < Duration::from_millis(1500), "{took:?}");
+}
+
+#[test]
+fn garbage_and_echoes_on_the_line_are_survived_without_losing_the_loop() {
+    let dir = tempfile::tempdir().unwrap();
+    let sim = Sim::start(
+        dir.path(),
+        2,
+        &[
+            "--lockstep",
+            "--baud",
+            "0",
+            "--fault-garbage-every",
+            "7",
+            "--fault-echo",
+        ],
+    );
+    let summary = dir.path().join("s.json");
+    let (code, err) = link(
+        &sim.pty,
+        &[
+            "--free-run",
+            "--steps",
+            "300",
+            "--summary",
+            summary.to_str().unwrap(),
+        ],
+    );
+    let truth = sim.finish();
+    assert_eq!(code, 0, "{err}");
+    let s: serde_json::Value = serde_json::from_slice(&std::fs::read(&summary).unwrap()).unwrap();
+    assert_eq!(s["cycles"], 300);
+    assert!(s["wire"]["garbage"].as_u64().unwrap() > 20, "{s}");
+    assert!(s["wire"]["retries"].as_u64().unwrap() > 5, "{s}");
+    assert_eq!(truth["last_command"], "D,0,0");
+}
+
+#[test]
+fn on_ctrl_c_the_last_command_on_the_wire_is_a_stop_and_the_exit_is_130() {
+    for (sig, code) in [("INT", 130), ("TERM", 143)] {
+        let dir = tempfile::tempdir().unwrap();
+        // Real time at 9600 baud, as a robot on a serial cable.
+        let sim = Sim::start(dir.path(), 3, &[]);
+        let mut child = Command::new(BIN)
+            .arg(format!("serial:{}", sim.pty))
+            .stderr(Stdio::piped())
+            .spawn()
+            .unwrap();
+        std::thread::sleep(Duration::from_millis(1500));
+        signal(&child, sig);
+        let status = child.wait().unwrap();
+        let mut err = String::new();
+        std::io::Read::read_to_string(&mut child.stderr.take().unwrap(), &mut err).unwrap();
+        let truth = sim.finish();
+        assert_eq!(status.code(), Some(code), "{err}");
+        assert!(
+            err.contains(&format!("SIG{sig}")) && err.contains("stop sent"),
+            "{err}"
+        );
+        assert_eq!(truth["last_command"], "D,0,0", "{truth}");
+        assert!(truth["commands"].as_u64().unwrap() > 20, "{truth}");
+    }
+}
+
+#[test]
+fn bad_addresses_and_options_are_refused_before_anything_is_sent() {
+    let out = Command::new(BIN).arg("udp:1.2.3.4:5").output().unwrap();
+    assert_eq!(out.status.code(), Some(2));
+    assert!(String::from_utf8_lossy(&out.stderr).contains("serial:PATH[:BAUD] or tcp:HOST:PORT"));
+    let out = Command::new(BIN)
+        .args(["serial:/dev/null", "--proximity", "0,9"])
+        .output()
+        .unwrap();
+    assert_eq!(out.status.code(), Some(2));
+    assert!(String::from_utf8_lossy(&out.stderr).contains("sensors 0 to 7"));
+    let out = Command::new(BIN)
+        .args(["tcp:127.0.0.1:1"])
+        .output()
+        .unwrap();
+    assert_eq!(out.status.code(), Some(1));
+    assert!(String::from_utf8_lossy(&out.stderr).contains("tcp:127.0.0.1:1"));
+}
+
+#[test]
+fn the_link_drives_the_virtual_robot_over_tcp_too() {
+    let mut child = Command::new(BIN)
+        .args(["simulate", "--tcp", "0", "--lockstep", "--baud", "0"])
+        .stdout(Stdio::piped())
+        .stderr(Stdio::null())
+        .spawn()
+        .unwrap();
+    let mut line = String::new();
+    BufReader::new(child.stdout.take().unwrap())
+        .read_line(&mut line)
+        .unwrap();
+    let addr = line.trim().strip_prefix("tcp ").unwrap().to_string();
+    let out = Command::new(BIN)
+        .args([&format!("tcp:{addr}"), "--free-run", "--steps", "50"])
+        .output()
+        .unwrap();
+    signal(&child, "TERM");
+    child.wait().unwrap();
+    assert_eq!(
+        out.status.code(),
+        Some(0),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+}
