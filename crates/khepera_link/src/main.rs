@@ -43,6 +43,10 @@ struct Cli {
     /// Reply timeout (each request; retried twice before the link fails).
     #[arg(long, default_value = "200ms", value_parser = operant_link::options::parse_duration)]
     timeout: Duration,
+    /// Send each sensor request only after the previous reply (the default
+    /// pipelines N, O, E and H in one write).
+    #[arg(long)]
+    no_pipeline: bool,
     #[command(flatten)]
     link: LinkArgs,
 }
@@ -147,6 +151,7 @@ fn drive(cli: &Cli) -> i32 {
         collision_ir: cli.collision_ir,
         max_units: cli.max_speed.clamp(1, 127),
         timeout: cli.timeout.as_secs_f64(),
+        pipeline: !cli.no_pipeline,
         odometry: matches!(behaviour, operant_link::behaviour::Behaviour::Goal { .. }),
         ..Config::default()
     };

@@ -29,6 +29,9 @@ pub struct Config {
     pub timeout: f64,
     /// Resends before the link fails.
     pub retries: u32,
+    /// Send a cycle's sensor requests in one write (false: one at a time,
+    /// each waiting for its reply).
+    pub pipeline: bool,
 }
 
 impl Default for Config {
@@ -42,6 +45,7 @@ impl Default for Config {
             max_units: 127,
             timeout: 0.2,
             retries: 2,
+            pipeline: true,
         }
     }
 }
@@ -176,7 +180,15 @@ impl Robot for Khepera {
         if self.cfg.odometry {
             cmds.push(Command::ReadPosition);
         }
-        let replies = self.transact(&cmds)?;
+        let replies = if self.cfg.pipeline {
+            self.transact(&cmds)?
+        } else {
+            let mut all = Vec::with_capacity(cmds.len());
+            for c in cmds {
+                all.extend(self.transact(&[c])?);
+            }
+            all
+        };
         r.proximity.clear();
         r.light.clear();
         r.collision = false;
