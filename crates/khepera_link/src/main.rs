@@ -37,6 +37,9 @@ struct Cli {
     /// threshold fires before contact and, measured, slows learning).
     #[arg(long)]
     collision_ir: Option<u16>,
+    /// Baud rate (overrides the address's; default 9600, 8N2).
+    #[arg(long)]
+    baud: Option<u32>,
     /// Largest wheel speed sent, units of 8 mm/s.
     #[arg(long, default_value_t = 127)]
     max_speed: i32,
@@ -124,10 +127,13 @@ fn drive(cli: &Cli) -> i32 {
     let Some(address) = &cli.address else {
         return fail("no address".into());
     };
-    let addr: Address = match address.parse() {
+    let mut addr: Address = match address.parse() {
         Ok(a) => a,
         Err(e) => return fail(e),
     };
+    if let (Some(b), Address::Serial { baud, .. }) = (cli.baud, &mut addr) {
+        *baud = Some(b);
+    }
     let light = if cli.light == "none" {
         vec![]
     } else {

@@ -28,6 +28,8 @@ pub struct Truth {
     pub last_command: String,
     /// The true pose (x, y, theta).
     pub pose: [f64; 3],
+    /// The true start pose (where the odometry's origin is).
+    pub start_pose: [f64; 3],
 }
 
 /// The robot.
@@ -62,6 +64,7 @@ impl VirtualKhepera {
             truth: Truth::default(),
         };
         v.sync_pose();
+        v.truth.start_pose = v.truth.pose;
         v
     }
 
@@ -81,10 +84,16 @@ impl VirtualKhepera {
         self.measured = if blocked { (0, 0) } else { self.speed };
         // 1 unit = 1 pulse per 10 ms.
         let pulses = |u: i32| (f64::from(u) * dt / 0.01).round() as i32;
-        if !blocked {
-            self.counters.0 = self.counters.0.wrapping_add(pulses(self.speed.0));
-            self.counters.1 = self.counters.1.wrapping_add(pulses(self.speed.1));
-        }
+        // Blocked, the body still pivots (the simulator lets it turn): the
+        // encoders count that turn, the wheels' speed reads as stalled.
+        let (cl, cr) = if blocked {
+            let half = (self.speed.1 - self.speed.0) / 2;
+            (-half, half)
+        } else {
+            self.speed
+        };
+        self.counters.0 = self.counters.0.wrapping_add(pulses(cl));
+        self.counters.1 = self.counters.1.wrapping_add(pulses(cr));
         self.truth.steps += 1;
         self.truth.contact_steps += u64::from(blocked);
         self.sync_pose();
@@ -195,6 +204,13 @@ mod tests {
         assert_eq!(v.truth.commands, 0);
     }
 
+    fn parse_h(s: &str) -> (i32, i32) {
+        match crate::protocol::Reply::parse(s.trim_end()) {
+            Ok(crate::protocol::Reply::Position(l, r)) => (l, r),
+            r => panic!("{r:?}"),
+        }
+    }
+
     #[test]
     fn pushing_into_a_wall_stalls_the_wheels() {
         let mut v = robot();
@@ -211,5 +227,9 @@ mod tests {
         let before = ask(&mut v, "H");
         ask(&mut v, "D,20,20");
         assert_eq!(ask(&mut v, "H"), before, "a stalled wheel does not count");
+        ask(&mut v, "D,10,30");
+        let (a, b) = (parse_h(&before), parse_h(&ask(&mut v, "H")));
+        assert!(v.truth.contact_steps >= 2);
+        assert_eq!((b.0 - a.0, b.1 - a.1), (-100, 100), "only the pivot counts");
     }
 }

@@ -123,6 +123,58 @@ fn fig11_the_khepera_learns_to_avoid_obstacles_through_the_wire_protocol() {
 }
 
 #[test]
+fn trained_with_explore_then_goal_with_learning_off_reaches_the_goal() {
+    // The state carries over between behaviours: the weights file of an
+    // explore run drives a goal run (section 5's target reaching).
+    let dir = tempfile::tempdir().unwrap();
+    let w = dir.path().join("w.json");
+    let w = w.to_str().unwrap();
+    phase(
+        dir.path(),
+        11,
+        &[
+            "explore",
+            "--free-run",
+            "--collisions",
+            "40",
+            "--seed",
+            "11",
+            "--weights",
+            w,
+        ],
+    );
+    let sim = Sim::start(dir.path(), 111, &["--lockstep", "--baud", "0"]);
+    let (code, err) = link(
+        &sim.pty,
+        &[
+            "goal",
+            "0,0.2",
+            "--learn",
+            "off",
+            "--free-run",
+            "--steps",
+            "3000",
+            "--weights",
+            w,
+        ],
+    );
+    let truth = sim.finish();
+    assert_eq!(code, 0, "{err}");
+    assert!(err.contains("goal reached"), "{err}");
+    // The goal, 20 cm to the left of this start (seed 111), has open floor
+    // before it; a goal behind a wall is not reached (the target angle
+    // outweighs the learned avoidance at contact: see the README).
+    // Where the robot really is: the goal in the world frame, give or take
+    // the tolerance (5 cm) and the odometry's drift from wheel slip.
+    let p: Vec<f64> = serde_json::from_value(truth["pose"].clone()).unwrap();
+    let s: Vec<f64> = serde_json::from_value(truth["start_pose"].clone()).unwrap();
+    let (c, si) = (s[2].cos(), s[2].sin());
+    let goal = (s[0] - si * 0.2, s[1] + c * 0.2);
+    let miss = (p[0] - goal.0).hypot(p[1] - goal.1);
+    assert!(miss < 0.08, "{miss} m from the goal");
+}
+
+#[test]
 fn the_same_seeds_give_the_same_learned_weights_bit_for_bit() {
     let dir = tempfile::tempdir().unwrap();
     let run = |name: &str| {

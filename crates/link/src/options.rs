@@ -8,7 +8,8 @@ use std::time::Duration;
 /// Shared link options.
 #[derive(Debug, Clone, clap::Args)]
 pub struct LinkArgs {
-    /// Behaviour: `explore` (train, section 5), `wander`, or `goal X,Y` (m, odometry frame).
+    /// Behaviour: `explore` (train, section 5), `wander`, or `goal X,Y` (m,
+    /// odometry frame; write `goal:X,Y` when X is negative).
     #[arg(value_name = "BEHAVIOUR", num_args = 0..=2, default_value = "wander")]
     pub behaviour: Vec<String>,
     /// Control period (`100ms`, `0.25s`).
