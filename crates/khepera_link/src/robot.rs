@@ -2,10 +2,11 @@
 //! odometry) in one write, then sends D; the sans-IO session matches the
 //! replies, drops noise and echoes, and retries what times out.
 
-use crate::mapping::{Odometry, Quantiser, stalled};
+use crate::mapping::{Odometry, quantiser, stalled};
 use crate::protocol::{Command, Reply, SENSORS};
 use crate::session::Session;
 use operant_core::{Polarity, SensorLayout, Wheels};
+use operant_link::quantise::Quantiser;
 use operant_link::transport::Port;
 use operant_link::{LinkError, Reading, Robot, WireCounters};
 use std::time::{Duration, Instant};
@@ -88,7 +89,7 @@ impl Khepera {
         Self {
             port,
             session: Session::new(cfg.timeout, cfg.retries),
-            quant: Quantiser::new(cfg.max_units),
+            quant: quantiser(cfg.max_units),
             cfg,
             epoch: Instant::now(),
             commanded: (0, 0),
@@ -231,7 +232,7 @@ impl Robot for Khepera {
         let r = self.transact(&[Command::SetSpeed(0, 0)]).map(|_| ());
         (self.session.timeout, self.session.retries) = (t, n);
         self.commanded = (0, 0);
-        self.quant = Quantiser::new(self.cfg.max_units);
+        self.quant.reset();
         r
     }
 

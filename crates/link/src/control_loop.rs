@@ -205,6 +205,7 @@ pub fn run(robot: &mut dyn Robot, args: &LinkArgs, d: &Defaults, signals: &Signa
         busy: Default::default(),
         collision_cycles: 0,
         collision_events: 0,
+        training_collisions: 0,
         wire: Default::default(),
         bytes_per_cycle: 0.0,
         cause: String::new(),
@@ -268,7 +269,7 @@ fn cycles(
     let mut reading = Reading::default();
     let mut frame = SensorFrame::default();
     let (mut periods, mut busy) = (Series::default(), Series::default());
-    let mut last_collision = false;
+    let (mut last_collision, mut last_seen) = (false, false);
     let mut last_save = Instant::now();
     let mut cycle_start = Instant::now();
     let mut previous_start: Option<Instant> = None;
@@ -282,7 +283,7 @@ fn cycles(
             break Cause::Finished(format!("{n} cycles"));
         }
         if let Some(n) = args.collisions
-            && s.collision_events >= n
+            && s.training_collisions >= n
         {
             break Cause::Finished(format!("{n} collisions"));
         }
@@ -310,15 +311,19 @@ fn cycles(
                 frame.light.clone_from(&reading.light);
                 frame.collision = reading.collision;
                 frame.target_angle = target_angle;
-                match brain.step(&frame, node) {
-                    Ok(c) => escape.unwrap_or((c.left, c.right)),
+                let c = match brain.step(&frame, node) {
+                    Ok(c) => c,
                     Err(e) => break Cause::Error(e),
-                }
+                };
+                let ucs = c.collision_ucs.unwrap_or(frame.collision && !last_seen);
+                s.training_collisions += u64::from(ucs);
+                last_seen = frame.collision;
+                escape.unwrap_or((c.left, c.right))
             }
         };
         let sent = if args.dry_run {
             println!("{}", robot.describe_drive(wheels_out.0, wheels_out.1));
-            Ok(())
+            robot.idle()
         } else {
             robot.drive(wheels_out.0, wheels_out.1)
         };
@@ -338,11 +343,19 @@ fn cycles(
         if !args.free_run {
             let due = cycle_start + period;
             // Sleep in short slices so a signal ends the wait promptly.
+            let mut idle = Ok(());
             while let Some(left) = due.checked_duration_since(Instant::now()) {
                 if left.is_zero() || signals.pending().is_some() {
                     break;
                 }
                 std::thread::sleep(left.min(Duration::from_millis(10)));
+                idle = robot.idle();
+                if idle.is_err() {
+                    break;
+                }
+            }
+            if let Err(e) = idle {
+                break Cause::Error(e);
             }
         }
         cycle_start = Instant::now();

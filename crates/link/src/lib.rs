@@ -15,6 +15,7 @@ pub mod brain;
 pub mod control_loop;
 mod error;
 pub mod options;
+pub mod quantise;
 #[cfg(feature = "zenoh")]
 pub mod remote;
 mod robot;
@@ -31,14 +32,15 @@ pub use robot::{Pose, Reading, Robot, WireCounters};
 /// ending every link binary shares.
 pub fn finish(s: &stats::Summary, args: &LinkArgs) -> i32 {
     eprintln!(
-        "{}: {} after {} cycles (period mean {:.1} ms, p99 {:.1} ms; {} collision cycles, {} events)",
+        "{}: {} after {} cycles (period mean {:.1} ms, p99 {:.1} ms; {} collision cycles, {} onsets, {} learned from)",
         s.link,
         s.cause,
         s.cycles,
         s.period.mean * 1e3,
         s.period.p99 * 1e3,
         s.collision_cycles,
-        s.collision_events
+        s.collision_events,
+        s.training_collisions
     );
     if let Some(p) = &args.summary {
         let text = serde_json::to_vec_pretty(s).unwrap_or_default();

@@ -53,6 +53,12 @@ pub trait Robot {
     fn drive(&mut self, left: f64, right: f64) -> Result<(), LinkError>;
     /// Stop the wheels (the fail-safe: the last thing every link sends).
     fn stop(&mut self) -> Result<(), LinkError>;
+    /// Called while the loop waits out its period (every 10 ms or so) and in
+    /// place of `drive` in a dry run: keep the link alive (a Pioneer needs a
+    /// command at least every 500 ms) and drain input. Default: nothing.
+    fn idle(&mut self) -> Result<(), LinkError> {
+        Ok(())
+    }
     /// What `drive` would put on the wire, for `--dry-run`.
     fn describe_drive(&self, left: f64, right: f64) -> String;
     /// Counters so far.

@@ -76,8 +76,11 @@ pub struct Summary {
     pub busy: Timing,
     /// Cycles whose frame carried a collision.
     pub collision_cycles: u64,
-    /// Collision onsets.
+    /// Collision onsets (every cycle's frame, escapes included).
     pub collision_events: u64,
+    /// Collision UCS events the controller learned from (onsets among the
+    /// frames it was given): what `--collisions` and section 5 count.
+    pub training_collisions: u64,
     /// Wire counters.
     pub wire: WireCounters,
     /// (bytes out + bytes in) per cycle.

@@ -1,0 +1,252 @@
+//! `pioneer-link`: drive a Pioneer with the learning controller, or serve a
+//! virtual Pioneer 1 (`pioneer-link simulate --tcp PORT`).
+
+use clap::{Parser, Subcommand};
+use operant_link::transport::{self, Serial};
+use operant_link::{Address, Defaults, LinkArgs, Signals};
+use pioneer_link::robot::{Config, DriveMode, Pioneer};
+use pioneer_link::robot_type::RobotType;
+use pioneer_link::serve::{self, Faults};
+use pioneer_link::virtual_robot::VirtualPioneer;
+use std::path::PathBuf;
+use std::process::ExitCode;
+use std::time::{Duration, Instant};
+
+#[derive(Parser)]
+#[command(
+    name = "pioneer-link",
+    version,
+    about = "Drive a Pioneer (PSOS, P2OS, AROS, ARCOS) with the operant learning controller",
+    args_conflicts_with_subcommands = true,
+    subcommand_negates_reqs = true
+)]
+struct Cli {
+    #[command(subcommand)]
+    command: Option<Sub>,
+    /// The robot: serial:/dev/ttyS0[:BAUD] (9600 8N1 by default) or tcp:HOST:PORT
+    /// (MobileSim and AMRISim listen on tcp:127.0.0.1:8101).
+    #[arg(required = true)]
+    address: Option<String>,
+    /// Baud rate (overrides the address's).
+    #[arg(long)]
+    baud: Option<u32>,
+    /// Conversion factors: p1, p2dx or p3dx (default: from the robot's SYNC2 subclass).
+    #[arg(long)]
+    robot_type: Option<RobotType>,
+    /// Sonars used as CSs (SIP indices; default: a Pioneer 1's 0 to 6, a later
+    /// Pioneer's 8 front sonars 0 to 7).
+    #[arg(long, value_delimiter = ',')]
+    sonars: Vec<usize>,
+    /// Sonar range that maps to "nothing near", mm (the CSs' full scale).
+    #[arg(long, default_value_t = 500.0)]
+    max_range: f64,
+    /// A sonar at or below this reads as a collision, mm.
+    #[arg(long, default_value_t = 100.0)]
+    min_range: f64,
+    /// Motion commands: vel2 (both wheels) or vel-rvel (VEL mm/s and RVEL deg/s).
+    #[arg(long, default_value = "vel2", value_parser = ["vel2", "vel-rvel"])]
+    drive: String,
+    /// Forward speed, m/s.
+    #[arg(long, default_value_t = 0.2)]
+    cruise: f64,
+    #[command(flatten)]
+    link: LinkArgs,
+}
+
+#[derive(Subcommand)]
+enum Sub {
+    /// A virtual Pioneer 1 (the server side of the protocol) backed by the simulator.
+    Simulate(SimArgs),
+}
+
+#[derive(clap::Args)]
+struct SimArgs {
+    /// TCP: PORT (on 127.0.0.1) or HOST:PORT; 0 picks a free port. Printed as `tcp HOST:PORT`.
+    #[arg(long, default_value = "8101")]
+    tcp: String,
+    /// Each VEL2 or RVEL advances the world one 100 ms period and a SIP follows
+    /// (deterministic; for tests), instead of real time.
+    #[arg(long)]
+    lockstep: bool,
+    /// Scenario: a built-in name or a TOML file.
+    #[arg(long, default_value = "pioneer_lab")]
+    scenario: String,
+    /// Seed of the start pose and the noise.
+    #[arg(long, default_value_t = 1)]
+    seed: u64,
+    /// Write the ground truth as JSON on exit.
+    #[arg(long)]
+    stats: Option<PathBuf>,
+    /// Fault: close the connection after N commands.
+    #[arg(long)]
+    fault_drop_after: Option<u64>,
+    /// Fault: spoil every Nth SIP's checksum.
+    #[arg(long)]
+    fault_bad_checksum_every: Option<u64>,
+    /// Fault: stay open between clients, as a robot whose client died.
+    #[arg(long)]
+    fault_stay_open: bool,
+    /// Serve one client, then exit.
+    #[arg(long)]
+    once: bool,
+}
+
+const DEFAULTS: Defaults = Defaults {
+    name: "pioneer-link",
+    period: Duration::from_millis(100),
+    // The simulator's get-free: back off a body diameter (440 mm).
+    escape_back: 0.44,
+    // About the time to cross the pioneer_lab arena's diagonal at 0.2 m/s.
+    node_time: 40.0,
+};
+
+fn main() -> ExitCode {
+    let cli = Cli::parse();
+    let code = match &cli.command {
+        Some(Sub::Simulate(s)) => simulate(s).map_or_else(
+            |e| {
+                eprintln!("pioneer-link simulate: {e}");
+                1
+            },
+            |()| 0,
+        ),
+        None => drive(&cli),
+    };
+    ExitCode::from(code as u8)
+}
+
+fn drive(cli: &Cli) -> i32 {
+    let fail = |m: String| {
+        eprintln!("pioneer-link: {m}");
+        2
+    };
+    let Some(address) = &cli.address else {
+        return fail("no address".into());
+    };
+    let mut addr: Address = match address.parse() {
+        Ok(a) => a,
+        Err(e) => return fail(e),
+    };
+    if let (Some(b), Address::Serial { baud, .. }) = (cli.baud, &mut addr) {
+        *baud = Some(b);
+    }
+    if let Err(e) = cli.link.behaviour() {
+        return fail(e);
+    }
+    if !(cli.min_range >= 0.0 && cli.max_range > cli.min_range) {
+        return fail(format!(
+            "--min-range {} and --max-range {}: 0 <= min < max",
+            cli.min_range, cli.max_range
+        ));
+    }
+    let cfg = Config {
+        sonars: cli.sonars.clone(),
+        max_range: cli.max_range,
+        min_range: cli.min_range,
+        drive: if cli.drive == "vel-rvel" {
+            DriveMode::VelRvel
+        } else {
+            DriveMode::Vel2
+        },
+        cruise_speed: cli.cruise,
+        robot_type: cli.robot_type,
+        ..Config::default()
+    };
+    let signals = match Signals::install() {
+        Ok(s) => s,
+        Err(e) => return fail(e.to_string()),
+    };
+    let port = match transport::open(
+        &addr,
+        Serial {
+            default_baud: 9600,
+            two_stop_bits: false,
+        },
+    ) {
+        Ok(p) => p,
+        Err(e) => {
+            eprintln!("pioneer-link: {e}");
+            return 1;
+        }
+    };
+    let mut robot = match Pioneer::connect(port, cfg) {
+        Ok(r) => r,
+        Err(e) => {
+            eprintln!("pioneer-link: {addr}: {e}");
+            return if matches!(e, operant_link::LinkError::Config(_)) {
+                2
+            } else {
+                1
+            };
+        }
+    };
+    eprintln!(
+        "pioneer-link: connected to {:?} ({} {}), {} units",
+        robot.ident.name, robot.ident.class, robot.ident.subclass, robot.rtype.name
+    );
+    let summary = operant_link::run(&mut robot, &cli.link, &DEFAULTS, &signals);
+    let d = robot.dropped();
+    if d.bad_checksums + d.bad_lengths > 0 {
+        eprintln!(
+            "pioneer-link: dropped {} packets with bad checksums, {} bad lengths, {} garbage bytes",
+            d.bad_checksums, d.bad_lengths, d.garbage_bytes
+        );
+    }
+    operant_link::finish(&summary, &cli.link)
+}
+
+fn simulate(s: &SimArgs) -> Result<(), String> {
+    let scenario = operant_sim::Scenario::named(&s.scenario)?;
+    let mut robot = VirtualPioneer::new(&scenario, s.seed, s.lockstep);
+    let faults = Faults {
+        drop_after: s.fault_drop_after,
+        bad_checksum_every: s.fault_bad_checksum_every,
+        stay_open: s.fault_stay_open,
+    };
+    let signals = Signals::install().map_err(|e| e.to_string())?;
+    let stop = || signals.raised();
+    let bind = if s.tcp.contains(':') {
+        s.tcp.clone()
+    } else {
+        format!("127.0.0.1:{}", s.tcp)
+    };
+    let l = std::net::TcpListener::bind(&bind).map_err(|e| format!("{bind}: {e}"))?;
+    l.set_nonblocking(true).map_err(|e| e.to_string())?;
+    println!("tcp {}", l.local_addr().map_err(|e| e.to_string())?);
+    {
+        use std::io::Write;
+        let _ = std::io::stdout().flush();
+    }
+    let epoch = Instant::now();
+    let result = loop {
+        if stop() {
+            break Ok(());
+        }
+        match l.accept() {
+            Ok((c, peer)) => {
+                let _ = c.set_nonblocking(false);
+                let mut p = transport::from_tcp(c, peer.to_string());
+                if let Err(e) = serve::session(p.as_mut(), &mut robot, &faults, epoch, &stop) {
+                    eprintln!("pioneer-link simulate: {peer}: {e}");
+                }
+                if s.once {
+                    break Ok(());
+                }
+            }
+            Err(e) if e.kind() == std::io::ErrorKind::WouldBlock => {
+                std::thread::sleep(Duration::from_millis(10));
+            }
+            Err(e) => break Err(e.to_string()),
+        }
+    };
+    let t = &robot.truth;
+    eprintln!(
+        "pioneer-link simulate: {} steps, {} in contact, {} commands, {} malformed, {} connections; last command {}",
+        t.steps, t.contact_steps, t.commands, t.malformed, t.connections, t.last_command
+    );
+    if let Some(p) = &s.stats {
+        let text = serde_json::to_vec_pretty(&robot.truth).map_err(|e| e.to_string())?;
+        operant_store::write_atomic(p, &text)?;
+    }
+    result
+}
