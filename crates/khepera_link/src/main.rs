@@ -32,11 +32,11 @@ struct Cli {
     /// Light sensors used as CSs (O's indices); `none` to skip O.
     #[arg(long, default_value = "0,1,2,3,4,5")]
     light: String,
-    /// Also count a proximity reading at or above this as a collision (off by
-    /// default: contact shows as stalled wheels, the simulator's UCS; an IR
-    /// threshold fires before contact and, measured, slows learning).
-    #[arg(long)]
-    collision_ir: Option<u16>,
+    /// A proximity reading at or above this is a collision too (the
+    /// sensor's minimum range: 1023, full scale; 1024 turns it off, leaving
+    /// stalled wheels alone).
+    #[arg(long, default_value_t = 1023)]
+    collision_ir: u16,
     /// Baud rate (overrides the address's; default 9600, 8N2).
     #[arg(long)]
     baud: Option<u32>,
@@ -154,7 +154,7 @@ fn drive(cli: &Cli) -> i32 {
     let cfg = Config {
         proximity: cli.proximity.clone(),
         light,
-        collision_ir: cli.collision_ir,
+        collision_ir: (cli.collision_ir <= 1023).then_some(cli.collision_ir),
         max_units: cli.max_speed.clamp(1, 127),
         timeout: cli.timeout.as_secs_f64(),
         pipeline: !cli.no_pipeline,
@@ -212,8 +212,11 @@ fn simulate(s: &SimArgs) -> Result<(), String> {
         };
         let l = std::net::TcpListener::bind(&bind).map_err(|e| format!("{bind}: {e}"))?;
         l.set_nonblocking(true).map_err(|e| e.to_string())?;
-        println!("tcp {}", l.local_addr().map_err(|e| e.to_string())?);
-        flush_stdout();
+        say(&format!(
+            "tcp {}",
+            l.local_addr().map_err(|e| e.to_string())?
+        ));
+        print_start(&robot);
         loop {
             if stop() {
                 break Ok(());
@@ -235,8 +238,8 @@ fn simulate(s: &SimArgs) -> Result<(), String> {
     } else if s.pty {
         let (master, slave) = serialport::TTYPort::pair().map_err(|e| format!("pty: {e}"))?;
         let name = slave.name().unwrap_or_default();
-        println!("pty {name}");
-        flush_stdout();
+        say(&format!("pty {name}"));
+        print_start(&robot);
         let mut p = transport::from_serial(Box::new(master), "pty");
         // The slave stays open here so the master never reads end-of-file
         // between clients.
@@ -262,7 +265,17 @@ fn simulate(s: &SimArgs) -> Result<(), String> {
     result
 }
 
-fn flush_stdout() {
+/// The second line a test or a user reads: where the odometry's origin is.
+fn print_start(robot: &VirtualKhepera) {
+    let [x, y, th] = robot.truth.start_pose;
+    say(&format!(
+        "start {x:.4} {y:.4} {th:.4} (true pose, m m rad: the odometry's origin)"
+    ));
+}
+
+/// A line on stdout, flushed; a reader that went away is not an error.
+fn say(line: &str) {
     use std::io::Write;
-    let _ = std::io::stdout().flush();
+    let mut o = std::io::stdout();
+    let _ = writeln!(o, "{line}").and_then(|()| o.flush());
 }

@@ -40,7 +40,7 @@ impl Default for Config {
         Self {
             proximity: (0..6).collect(),
             light: (0..6).collect(),
-            collision_ir: None,
+            collision_ir: Some(1023),
             stall_units: 2,
             odometry: true,
             max_units: 127,

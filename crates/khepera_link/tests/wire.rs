@@ -13,6 +13,8 @@ struct Sim {
     child: Child,
     pty: String,
     stats: PathBuf,
+    /// The true start pose line (`X Y THETA ...`).
+    start: String,
 }
 
 impl Sim {
@@ -27,16 +29,26 @@ impl Sim {
             .stderr(Stdio::null())
             .spawn()
             .unwrap();
-        let mut line = String::new();
-        BufReader::new(child.stdout.take().unwrap())
-            .read_line(&mut line)
-            .unwrap();
+        let mut out = BufReader::new(child.stdout.take().unwrap());
+        let (mut line, mut start) = (String::new(), String::new());
+        out.read_line(&mut line).unwrap();
+        out.read_line(&mut start).unwrap();
         let pty = line
             .trim()
             .strip_prefix("pty ")
             .expect("pty line")
             .to_string();
-        Sim { child, pty, stats }
+        let start = start
+            .trim()
+            .strip_prefix("start ")
+            .expect("start line")
+            .to_string();
+        Sim {
+            child,
+            pty,
+            stats,
+            start,
+        }
     }
 
     /// Stop it (SIGTERM) and read its ground truth.
@@ -125,7 +137,8 @@ fn fig11_the_khepera_learns_to_avoid_obstacles_through_the_wire_protocol() {
 #[test]
 fn trained_with_explore_then_goal_with_learning_off_reaches_the_goal() {
     // The state carries over between behaviours: the weights file of an
-    // explore run drives a goal run (section 5's target reaching).
+    // explore run drives a goal run (section 5's target reaching), here to
+    // the middle of an arena with walls only, from each of three starts.
     let dir = tempfile::tempdir().unwrap();
     let w = dir.path().join("w.json");
     let w = w.to_str().unwrap();
@@ -143,35 +156,41 @@ fn trained_with_explore_then_goal_with_learning_off_reaches_the_goal() {
             w,
         ],
     );
-    let sim = Sim::start(dir.path(), 111, &["--lockstep", "--baud", "0"]);
-    let (code, err) = link(
-        &sim.pty,
-        &[
-            "goal",
-            "0,0.2",
-            "--learn",
-            "off",
-            "--free-run",
-            "--steps",
-            "3000",
-            "--weights",
-            w,
-        ],
-    );
-    let truth = sim.finish();
-    assert_eq!(code, 0, "{err}");
-    assert!(err.contains("goal reached"), "{err}");
-    // The goal, 20 cm to the left of this start (seed 111), has open floor
-    // before it; a goal behind a wall is not reached (the target angle
-    // outweighs the learned avoidance at contact: see the README).
-    // Where the robot really is: the goal in the world frame, give or take
-    // the tolerance (5 cm) and the odometry's drift from wheel slip.
-    let p: Vec<f64> = serde_json::from_value(truth["pose"].clone()).unwrap();
-    let s: Vec<f64> = serde_json::from_value(truth["start_pose"].clone()).unwrap();
-    let (c, si) = (s[2].cos(), s[2].sin());
-    let goal = (s[0] - si * 0.2, s[1] + c * 0.2);
-    let miss = (p[0] - goal.0).hypot(p[1] - goal.1);
-    assert!(miss < 0.08, "{miss} m from the goal");
+    for seed in [1u64, 2, 3] {
+        let args = ["--lockstep", "--baud", "0", "--scenario", "khepera_light"];
+        let sim = Sim::start(dir.path(), seed, &args);
+        // The start pose (the second line): the goal (0.3, 0.3) in odometry coordinates.
+        let start: Vec<f64> = sim
+            .start
+            .split_whitespace()
+            .take(3)
+            .map(|v| v.parse().unwrap())
+            .collect();
+        let (c, s) = (start[2].cos(), start[2].sin());
+        let (dx, dy) = (0.3 - start[0], 0.3 - start[1]);
+        let goal = format!("goal:{:.4},{:.4}", c * dx + s * dy, -s * dx + c * dy);
+        let (code, err) = link(
+            &sim.pty,
+            &[
+                &goal,
+                "--learn",
+                "off",
+                "--free-run",
+                "--steps",
+                "3000",
+                "--weights",
+                w,
+            ],
+        );
+        let truth = sim.finish();
+        assert_eq!(code, 0, "{err}");
+        assert!(err.contains("goal reached"), "seed {seed}: {err}");
+        // Where the robot really is, give or take the tolerance (5 cm) and
+        // the odometry's drift from wheel slip.
+        let p: Vec<f64> = serde_json::from_value(truth["pose"].clone()).unwrap();
+        let miss = (p[0] - 0.3).hypot(p[1] - 0.3);
+        assert!(miss < 0.08, "seed {seed}: {miss} m from the goal");
+    }
 }
 
 #[test]

@@ -322,7 +322,9 @@ fn cycles(
             }
         };
         let sent = if args.dry_run {
-            println!("{}", robot.describe_drive(wheels_out.0, wheels_out.1));
+            use std::io::Write;
+            let mut o = std::io::stdout();
+            let _ = writeln!(o, "{}", robot.describe_drive(wheels_out.0, wheels_out.1));
             robot.idle()
         } else {
             robot.drive(wheels_out.0, wheels_out.1)

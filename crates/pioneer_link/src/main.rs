@@ -212,10 +212,12 @@ fn simulate(s: &SimArgs) -> Result<(), String> {
     };
     let l = std::net::TcpListener::bind(&bind).map_err(|e| format!("{bind}: {e}"))?;
     l.set_nonblocking(true).map_err(|e| e.to_string())?;
-    println!("tcp {}", l.local_addr().map_err(|e| e.to_string())?);
     {
+        // Flushed; a reader that went away is not an error.
         use std::io::Write;
-        let _ = std::io::stdout().flush();
+        let mut o = std::io::stdout();
+        let addr = l.local_addr().map_err(|e| e.to_string())?;
+        let _ = writeln!(o, "tcp {addr}").and_then(|()| o.flush());
     }
     let epoch = Instant::now();
     let result = loop {
