@@ -6,7 +6,7 @@ use khepera_link::robot::{Config, Khepera};
 use khepera_link::serve::{self, Faults};
 use khepera_link::virtual_robot::VirtualKhepera;
 use operant_link::transport::{self, Serial};
-use operant_link::{Address, Defaults, LinkArgs, Signals};
+use operant_link::{Defaults, LinkArgs, LinkError, Signals, serving};
 use serialport::SerialPort as _;
 use std::path::PathBuf;
 use std::process::ExitCode;
@@ -106,51 +106,29 @@ const DEFAULTS: Defaults = Defaults {
 
 fn main() -> ExitCode {
     let cli = Cli::parse();
-    let code = match cli.command {
-        Some(Sub::Simulate(s)) => simulate(&s).map_or_else(
-            |e| {
-                eprintln!("khepera-link simulate: {e}");
-                1
-            },
-            |()| 0,
-        ),
-        None => drive(&cli),
-    };
-    ExitCode::from(code as u8)
+    match &cli.command {
+        Some(Sub::Simulate(s)) => serving::exit_code("khepera-link simulate", simulate(s)),
+        None => match drive(&cli) {
+            Ok(code) => ExitCode::from(code as u8),
+            Err(e) => serving::start_failed("khepera-link", &e),
+        },
+    }
 }
 
-fn drive(cli: &Cli) -> i32 {
-    let fail = |m: String| {
-        eprintln!("khepera-link: {m}");
-        2
-    };
-    let Some(address) = &cli.address else {
-        return fail("no address".into());
-    };
-    let mut addr: Address = match address.parse() {
-        Ok(a) => a,
-        Err(e) => return fail(e),
-    };
-    if let (Some(b), Address::Serial { baud, .. }) = (cli.baud, &mut addr) {
-        *baud = Some(b);
-    }
+fn drive(cli: &Cli) -> Result<i32, LinkError> {
+    let addr = serving::address(cli.address.as_deref(), cli.baud).map_err(LinkError::Config)?;
     let light = if cli.light == "none" {
         vec![]
     } else {
-        match cli
-            .light
+        cli.light
             .split(',')
             .map(|s| s.trim().parse::<usize>())
             .collect::<Result<Vec<_>, _>>()
-        {
-            Ok(v) => v,
-            Err(_) => return fail(format!("--light {:?}: indices 0 to 7, or none", cli.light)),
-        }
+            .map_err(|_| {
+                LinkError::Config(format!("--light {:?}: indices 0 to 7, or none", cli.light))
+            })?
     };
-    let behaviour = match cli.link.behaviour() {
-        Ok(b) => b,
-        Err(e) => return fail(e),
-    };
+    let behaviour = cli.link.behaviour().map_err(LinkError::Config)?;
     let cfg = Config {
         proximity: cli.proximity.clone(),
         light,
@@ -161,33 +139,18 @@ fn drive(cli: &Cli) -> i32 {
         odometry: matches!(behaviour, operant_link::behaviour::Behaviour::Goal { .. }),
         ..Config::default()
     };
-    if let Err(e) = cfg.validate() {
-        return fail(e);
-    }
-    let signals = match Signals::install() {
-        Ok(s) => s,
-        Err(e) => return fail(e.to_string()),
+    cfg.validate().map_err(LinkError::Config)?;
+    let serial = Serial {
+        default_baud: 9600,
+        two_stop_bits: true,
     };
-    let port = match transport::open(
-        &addr,
-        Serial {
-            default_baud: 9600,
-            two_stop_bits: true,
-        },
-    ) {
-        Ok(p) => p,
-        Err(e) => {
-            eprintln!("khepera-link: {e}");
-            return 1;
-        }
-    };
+    let (port, signals) = serving::open(&addr, serial)?;
     let mut robot = Khepera::new(port, cfg);
-    if let Err(e) = robot.version() {
-        eprintln!("khepera-link: {addr}: the robot does not answer B: {e}");
-        return 1;
-    }
+    robot
+        .version()
+        .map_err(|e| e.context(format!("{addr}: the robot does not answer B")))?;
     let summary = operant_link::run(&mut robot, &cli.link, &DEFAULTS, &signals);
-    operant_link::finish(&summary, &cli.link)
+    Ok(operant_link::finish(&summary, &cli.link))
 }
 
 fn simulate(s: &SimArgs) -> Result<(), String> {
@@ -204,42 +167,21 @@ fn simulate(s: &SimArgs) -> Result<(), String> {
     let signals = Signals::install().map_err(|e| e.to_string())?;
     let stop = || signals.raised();
     let epoch = Instant::now();
+    let robot_start = robot.truth.start_pose;
     let result = if let Some(t) = &s.tcp {
-        let bind = if t.contains(':') {
-            t.clone()
-        } else {
-            format!("127.0.0.1:{t}")
-        };
-        let l = std::net::TcpListener::bind(&bind).map_err(|e| format!("{bind}: {e}"))?;
-        l.set_nonblocking(true).map_err(|e| e.to_string())?;
-        say(&format!(
-            "tcp {}",
-            l.local_addr().map_err(|e| e.to_string())?
-        ));
-        print_start(&robot);
-        loop {
-            if stop() {
-                break Ok(());
-            }
-            match l.accept() {
-                Ok((c, peer)) => {
-                    let _ = c.set_nonblocking(false);
-                    let mut p = transport::from_tcp(c, peer.to_string());
-                    if let Err(e) = serve::session(p.as_mut(), &mut robot, &opts, epoch, &stop) {
-                        eprintln!("khepera-link simulate: {peer}: {e}");
-                    }
-                }
-                Err(e) if e.kind() == std::io::ErrorKind::WouldBlock => {
-                    std::thread::sleep(Duration::from_millis(20));
-                }
-                Err(e) => break Err(e.to_string()),
-            }
-        }
+        serving::serve_tcp(
+            "khepera-link simulate",
+            t,
+            false,
+            &|| print_start(&robot_start),
+            &stop,
+            &mut |p| serve::session(p, &mut robot, &opts, epoch, &stop),
+        )
     } else if s.pty {
         let (master, slave) = serialport::TTYPort::pair().map_err(|e| format!("pty: {e}"))?;
         let name = slave.name().unwrap_or_default();
-        say(&format!("pty {name}"));
-        print_start(&robot);
+        serving::say(&format!("pty {name}"));
+        print_start(&robot_start);
         let mut p = transport::from_serial(Box::new(master), "pty");
         // The slave stays open here so the master never reads end-of-file
         // between clients.
@@ -266,16 +208,9 @@ fn simulate(s: &SimArgs) -> Result<(), String> {
 }
 
 /// The second line a test or a user reads: where the odometry's origin is.
-fn print_start(robot: &VirtualKhepera) {
-    let [x, y, th] = robot.truth.start_pose;
-    say(&format!(
+fn print_start(start: &[f64; 3]) {
+    let [x, y, th] = *start;
+    serving::say(&format!(
         "start {x:.4} {y:.4} {th:.4} (true pose, m m rad: the odometry's origin)"
     ));
-}
-
-/// A line on stdout, flushed; a reader that went away is not an error.
-fn say(line: &str) {
-    use std::io::Write;
-    let mut o = std::io::stdout();
-    let _ = writeln!(o, "{line}").and_then(|()| o.flush());
 }

@@ -106,13 +106,7 @@ impl Khepera {
     }
 
     fn flush(&mut self) -> Result<(), LinkError> {
-        if !self.out.is_empty() {
-            self.counters.bytes_out += self.out.len() as u64;
-            let r = self.port.write_all(&self.out);
-            self.out.clear();
-            r?;
-        }
-        Ok(())
+        operant_link::transport::send(&mut *self.port, &mut self.out, &mut self.counters.bytes_out)
     }
 
     /// Send `cmds` in one write and wait for all their replies.

@@ -2,60 +2,30 @@
 //! process, on loopback), the link only speaks the wire; training through
 //! it teaches the robot as the embedded controller does.
 
+use operant_link::testing::{Peer, run};
 use operant_zenoh::net::{Options, serve};
 use operant_zenoh::service::Config;
-use std::io::{BufRead, BufReader};
-use std::process::{Command, Stdio};
 
 const BIN: &str = env!("CARGO_BIN_EXE_khepera-link");
 
-fn phase(seed: u64, endpoint: &str, args: &[&str], stats: &std::path::Path) -> u64 {
-    let mut sim = Command::new(BIN)
-        .args([
-            "simulate",
-            "--pty",
-            "--lockstep",
-            "--baud",
-            "0",
-            "--seed",
-            &seed.to_string(),
-        ])
-        .arg("--stats")
-        .arg(stats)
-        .stdout(Stdio::piped())
-        .stderr(Stdio::null())
-        .spawn()
-        .unwrap();
-    let mut line = String::new();
-    BufReader::new(sim.stdout.take().unwrap())
-        .read_line(&mut line)
-        .unwrap();
-    let pty = line.trim().strip_prefix("pty ").unwrap().to_string();
-    let out = Command::new(BIN)
-        .arg(format!("serial:{pty}"))
-        .args([
-            "--zenoh",
-            "--robot-id",
-            "k7",
-            "--zenoh-connect",
-            endpoint,
-            "--free-run",
-        ])
-        .args(args)
-        .output()
-        .unwrap();
-    Command::new("kill")
-        .args(["-TERM", &sim.id().to_string()])
-        .status()
-        .unwrap();
-    sim.wait().unwrap();
-    assert_eq!(
-        out.status.code(),
-        Some(0),
-        "{}",
-        String::from_utf8_lossy(&out.stderr)
-    );
-    let t: serde_json::Value = serde_json::from_slice(&std::fs::read(stats).unwrap()).unwrap();
+fn phase(seed: u64, endpoint: &str, args: &[&str], dir: &std::path::Path) -> u64 {
+    let seed = seed.to_string();
+    let sim_args = ["--pty", "--lockstep", "--baud", "0", "--seed", &seed];
+    let sim = Peer::start(BIN, dir, "t.json", &sim_args, 1);
+    let serial = format!("serial:{}", sim.address);
+    let mut a = vec![
+        serial.as_str(),
+        "--zenoh",
+        "--robot-id",
+        "k7",
+        "--zenoh-connect",
+        endpoint,
+        "--free-run",
+    ];
+    a.extend(args);
+    let (code, err) = run(BIN, &a);
+    let t = sim.finish();
+    assert_eq!(code, 0, "{err}");
     t["contact_steps"].as_u64().unwrap()
 }
 
@@ -81,16 +51,15 @@ fn explore_through_the_zenoh_service_teaches_the_robot_to_avoid_obstacles() {
     .unwrap();
     let endpoint = format!("tcp/127.0.0.1:{port}");
     let dir = tempfile::tempdir().unwrap();
-    let stats = dir.path().join("t.json");
     let eval = ["wander", "--learn", "off", "--steps", "500"];
-    let before = phase(111, &endpoint, &eval, &stats);
+    let before = phase(111, &endpoint, &eval, dir.path());
     phase(
         11,
         &endpoint,
         &["explore", "--collisions", "40", "--seed", "11"],
-        &stats,
+        dir.path(),
     );
-    let after = phase(111, &endpoint, &eval, &stats);
+    let after = phase(111, &endpoint, &eval, dir.path());
     running.stop().unwrap();
     assert!(before >= 400, "untrained {before}");
     assert!(after * 10 <= before, "untrained {before}, trained {after}");

@@ -1,88 +1,38 @@
 //! khepera-link against the virtual Khepera on a pty: learning through the
 //! wire protocol (Fig 11's bar), determinism, and the faults the issue names.
 
-use std::io::{BufRead, BufReader};
-use std::path::{Path, PathBuf};
-use std::process::{Child, Command, Stdio};
+use operant_link::testing::{Peer, run, signal};
+use std::path::Path;
+use std::process::{Command, Stdio};
 use std::time::{Duration, Instant};
 
 const BIN: &str = env!("CARGO_BIN_EXE_khepera-link");
 
-/// A running `khepera-link simulate --pty` and the pty it serves.
-struct Sim {
-    child: Child,
-    pty: String,
-    stats: PathBuf,
-    /// The true start pose line (`X Y THETA ...`).
-    start: String,
-}
+/// A running `khepera-link simulate --pty`: `address` is the pty, `lines[0]`
+/// the true start pose.
+struct Sim;
 
 impl Sim {
-    fn start(dir: &Path, seed: u64, extra: &[&str]) -> Sim {
-        let stats = dir.join(format!("truth-{seed}-{}.json", extra.len()));
-        let mut child = Command::new(BIN)
-            .args(["simulate", "--pty", "--seed", &seed.to_string()])
-            .arg("--stats")
-            .arg(&stats)
-            .args(extra)
-            .stdout(Stdio::piped())
-            .stderr(Stdio::null())
-            .spawn()
-            .unwrap();
-        let mut out = BufReader::new(child.stdout.take().unwrap());
-        let (mut line, mut start) = (String::new(), String::new());
-        out.read_line(&mut line).unwrap();
-        out.read_line(&mut start).unwrap();
-        let pty = line
-            .trim()
-            .strip_prefix("pty ")
-            .expect("pty line")
-            .to_string();
-        let start = start
-            .trim()
-            .strip_prefix("start ")
-            .expect("start line")
-            .to_string();
-        Sim {
-            child,
-            pty,
-            stats,
-            start,
-        }
+    fn start(dir: &Path, seed: u64, extra: &[&str]) -> Peer {
+        let seed = seed.to_string();
+        let mut args = vec!["--pty", "--seed", &seed];
+        args.extend(extra);
+        let name = format!("truth-{seed}-{}.json", extra.join("_"));
+        Peer::start(BIN, dir, &name, &args, 1)
     }
-
-    /// Stop it (SIGTERM) and read its ground truth.
-    fn finish(mut self) -> serde_json::Value {
-        signal(&self.child, "TERM");
-        self.child.wait().unwrap();
-        serde_json::from_slice(&std::fs::read(&self.stats).unwrap()).unwrap()
-    }
-}
-
-fn signal(c: &Child, sig: &str) {
-    Command::new("kill")
-        .args([&format!("-{sig}"), &c.id().to_string()])
-        .status()
-        .unwrap();
 }
 
 /// Run the link to completion: (exit code, stderr).
 fn link(pty: &str, args: &[&str]) -> (i32, String) {
-    let out = Command::new(BIN)
-        .arg(format!("serial:{pty}"))
-        .args(args)
-        .output()
-        .unwrap();
-    (
-        out.status.code().unwrap_or(-1),
-        String::from_utf8_lossy(&out.stderr).into_owned(),
-    )
+    let mut a = vec![format!("serial:{pty}")];
+    a.extend(args.iter().map(|s| s.to_string()));
+    run(BIN, &a.iter().map(String::as_str).collect::<Vec<_>>())
 }
 
 /// One phase on a fresh virtual robot: the steps it spent in contact.
 fn phase(dir: &Path, seed: u64, args: &[&str]) -> u64 {
     let sim = Sim::start(dir, seed, &["--lockstep", "--baud", "0"]);
-    let (code, err) = link(&sim.pty, args);
+    let (code, err) = link(&sim.address, args);
     assert_eq!(code, 0, "{err}");
     sim.finish()["contact_steps"].as_u64().unwrap()
 }
@@ -160,8 +110,8 @@ fn trained_with_explore_then_goal_with_learning_off_reaches_the_goal() {
         let args = ["--lockstep", "--baud", "0", "--scenario", "khepera_light"];
         let sim = Sim::start(dir.path(), seed, &args);
         // The start pose (the second line): the goal (0.3, 0.3) in odometry coordinates.
-        let start: Vec<f64> = sim
-            .start
+        let start: Vec<f64> = sim.lines[0]
+            .trim_start_matches("start ")
             .split_whitespace()
             .take(3)
             .map(|v| v.parse().unwrap())
@@ -170,7 +120,7 @@ fn trained_with_explore_then_goal_with_learning_off_reaches_the_goal() {
         let (dx, dy) = (0.3 - start[0], 0.3 - start[1]);
         let goal = format!("goal:{:.4},{:.4}", c * dx + s * dy, -s * dx + c * dy);
         let (code, err) = link(
-            &sim.pty,
+            &sim.address,
             &[
                 &goal,
                 "--learn",
@@ -228,7 +178,7 @@ fn a_robot_that_stops_answering_ends_the_link_within_a_second_with_a_clear_messa
         &["--lockstep", "--baud", "0", "--fault-mute-after", "200"],
     );
     let t = Instant::now();
-    let (code, err) = link(&sim.pty, &["--free-run"]);
+    let (code, err) = link(&sim.address, &["--free-run"]);
     let took = t.elapsed();
     sim.finish();
     assert_ne!(code, 0);
@@ -255,7 +205,7 @@ fn garbage_and_echoes_on_the_line_are_survived_without_losing_the_loop() {
     );
     let summary = dir.path().join("s.json");
     let (code, err) = link(
-        &sim.pty,
+        &sim.address,
         &[
             "--free-run",
             "--steps",
@@ -280,12 +230,12 @@ fn on_ctrl_c_the_last_command_on_the_wire_is_a_stop_and_the_exit_is_130() {
         // Real time at 9600 baud, as a robot on a serial cable.
         let sim = Sim::start(dir.path(), 3, &[]);
         let mut child = Command::new(BIN)
-            .arg(format!("serial:{}", sim.pty))
+            .arg(format!("serial:{}", sim.address))
             .stderr(Stdio::piped())
             .spawn()
             .unwrap();
         std::thread::sleep(Duration::from_millis(1500));
-        signal(&child, sig);
+        signal(child.id(), sig);
         let status = child.wait().unwrap();
         let mut err = String::new();
         std::io::Read::read_to_string(&mut child.stderr.take().unwrap(), &mut err).unwrap();
@@ -321,27 +271,19 @@ fn bad_addresses_and_options_are_refused_before_anything_is_sent() {
 
 #[test]
 fn the_link_drives_the_virtual_robot_over_tcp_too() {
-    let mut child = Command::new(BIN)
-        .args(["simulate", "--tcp", "0", "--lockstep", "--baud", "0"])
-        .stdout(Stdio::piped())
-        .stderr(Stdio::null())
-        .spawn()
-        .unwrap();
-    let mut line = String::new();
-    BufReader::new(child.stdout.take().unwrap())
-        .read_line(&mut line)
-        .unwrap();
-    let addr = line.trim().strip_prefix("tcp ").unwrap().to_string();
-    let out = Command::new(BIN)
-        .args([&format!("tcp:{addr}"), "--free-run", "--steps", "50"])
-        .output()
-        .unwrap();
-    signal(&child, "TERM");
-    child.wait().unwrap();
-    assert_eq!(
-        out.status.code(),
-        Some(0),
-        "{}",
-        String::from_utf8_lossy(&out.stderr)
+    let dir = tempfile::tempdir().unwrap();
+    let args = ["--tcp", "0", "--lockstep", "--baud", "0"];
+    let sim = Peer::start(BIN, dir.path(), "tcp.json", &args, 1);
+    let (code, err) = run(
+        BIN,
+        &[
+            &format!("tcp:{}", sim.address),
+            "--free-run",
+            "--steps",
+            "50",
+        ],
     );
+    let truth = sim.finish();
+    assert_eq!(code, 0, "{err}");
+    assert_eq!(truth["steps"], 51, "50 cycles and the stop: {truth}");
 }

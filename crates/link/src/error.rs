@@ -38,6 +38,20 @@ impl fmt::Display for LinkError {
 impl std::error::Error for LinkError {}
 
 impl LinkError {
+    /// The same error with `what` in front of its message.
+    pub fn context(self, what: impl fmt::Display) -> Self {
+        let f = |m: String| format!("{what}: {m}");
+        match self {
+            LinkError::Io(m) => LinkError::Io(f(m)),
+            LinkError::Closed(m) => LinkError::Closed(f(m)),
+            LinkError::Timeout(m) => LinkError::Timeout(f(m)),
+            LinkError::Protocol(m) => LinkError::Protocol(f(m)),
+            LinkError::Robot(m) => LinkError::Robot(f(m)),
+            LinkError::Config(m) => LinkError::Config(f(m)),
+            LinkError::Remote(m) => LinkError::Remote(f(m)),
+        }
+    }
+
     /// An I/O error with what was being done.
     pub fn io(what: impl fmt::Display, e: std::io::Error) -> Self {
         LinkError::Io(format!("{what}: {e}"))

@@ -19,7 +19,9 @@ pub mod quantise;
 #[cfg(feature = "zenoh")]
 pub mod remote;
 mod robot;
+pub mod serving;
 pub mod stats;
+pub mod testing;
 pub mod transport;
 
 pub use address::{Address, FORMS};

@@ -16,6 +16,17 @@ pub trait Port: Send {
     fn write_all(&mut self, bytes: &[u8]) -> Result<(), LinkError>;
 }
 
+/// Write out `out` (if anything is in it) and clear it, counting the bytes.
+pub fn send(port: &mut dyn Port, out: &mut Vec<u8>, bytes_out: &mut u64) -> Result<(), LinkError> {
+    if out.is_empty() {
+        return Ok(());
+    }
+    *bytes_out += out.len() as u64;
+    let r = port.write_all(out);
+    out.clear();
+    r
+}
+
 /// Serial line settings a link asks for.
 #[derive(Debug, Clone, Copy)]
 pub struct Serial {

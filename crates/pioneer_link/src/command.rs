@@ -160,12 +160,7 @@ impl Command {
 #[cfg(test)]
 mod tests {
     use super::*;
-
-    fn hex(s: &str) -> Vec<u8> {
-        s.split_whitespace()
-            .map(|b| u8::from_str_radix(b, 16).unwrap())
-            .collect()
-    }
+    use crate::packet::hex;
 
     fn bytes(c: &Command) -> Vec<u8> {
         let mut v = vec![];

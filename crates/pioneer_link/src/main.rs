@@ -2,8 +2,8 @@
 //! virtual Pioneer 1 (`pioneer-link simulate --tcp PORT`).
 
 use clap::{Parser, Subcommand};
-use operant_link::transport::{self, Serial};
-use operant_link::{Address, Defaults, LinkArgs, Signals};
+use operant_link::transport::Serial;
+use operant_link::{Defaults, LinkArgs, LinkError, Signals, serving};
 use pioneer_link::robot::{Config, DriveMode, Pioneer};
 use pioneer_link::robot_type::RobotType;
 use pioneer_link::serve::{self, Faults};
@@ -102,42 +102,23 @@ const DEFAULTS: Defaults = Defaults {
 
 fn main() -> ExitCode {
     let cli = Cli::parse();
-    let code = match &cli.command {
-        Some(Sub::Simulate(s)) => simulate(s).map_or_else(
-            |e| {
-                eprintln!("pioneer-link simulate: {e}");
-                1
-            },
-            |()| 0,
-        ),
-        None => drive(&cli),
-    };
-    ExitCode::from(code as u8)
+    match &cli.command {
+        Some(Sub::Simulate(s)) => serving::exit_code("pioneer-link simulate", simulate(s)),
+        None => match drive(&cli) {
+            Ok(code) => ExitCode::from(code as u8),
+            Err(e) => serving::start_failed("pioneer-link", &e),
+        },
+    }
 }
 
-fn drive(cli: &Cli) -> i32 {
-    let fail = |m: String| {
-        eprintln!("pioneer-link: {m}");
-        2
-    };
-    let Some(address) = &cli.address else {
-        return fail("no address".into());
-    };
-    let mut addr: Address = match address.parse() {
-        Ok(a) => a,
-        Err(e) => return fail(e),
-    };
-    if let (Some(b), Address::Serial { baud, .. }) = (cli.baud, &mut addr) {
-        *baud = Some(b);
-    }
-    if let Err(e) = cli.link.behaviour() {
-        return fail(e);
-    }
+fn drive(cli: &Cli) -> Result<i32, LinkError> {
+    let addr = serving::address(cli.address.as_deref(), cli.baud).map_err(LinkError::Config)?;
+    cli.link.behaviour().map_err(LinkError::Config)?;
     if !(cli.min_range >= 0.0 && cli.max_range > cli.min_range) {
-        return fail(format!(
+        return Err(LinkError::Config(format!(
             "--min-range {} and --max-range {}: 0 <= min < max",
             cli.min_range, cli.max_range
-        ));
+        )));
     }
     let cfg = Config {
         sonars: cli.sonars.clone(),
@@ -152,34 +133,12 @@ fn drive(cli: &Cli) -> i32 {
         robot_type: cli.robot_type,
         ..Config::default()
     };
-    let signals = match Signals::install() {
-        Ok(s) => s,
-        Err(e) => return fail(e.to_string()),
+    let serial = Serial {
+        default_baud: 9600,
+        two_stop_bits: false,
     };
-    let port = match transport::open(
-        &addr,
-        Serial {
-            default_baud: 9600,
-            two_stop_bits: false,
-        },
-    ) {
-        Ok(p) => p,
-        Err(e) => {
-            eprintln!("pioneer-link: {e}");
-            return 1;
-        }
-    };
-    let mut robot = match Pioneer::connect(port, cfg) {
-        Ok(r) => r,
-        Err(e) => {
-            eprintln!("pioneer-link: {addr}: {e}");
-            return if matches!(e, operant_link::LinkError::Config(_)) {
-                2
-            } else {
-                1
-            };
-        }
-    };
+    let (port, signals) = serving::open(&addr, serial)?;
+    let mut robot = Pioneer::connect(port, cfg).map_err(|e| e.context(&addr))?;
     eprintln!(
         "pioneer-link: connected to {:?} ({} {}), {} units",
         robot.ident.name, robot.ident.class, robot.ident.subclass, robot.rtype.name
@@ -192,7 +151,7 @@ fn drive(cli: &Cli) -> i32 {
             d.bad_checksums, d.bad_lengths, d.garbage_bytes
         );
     }
-    operant_link::finish(&summary, &cli.link)
+    Ok(operant_link::finish(&summary, &cli.link))
 }
 
 fn simulate(s: &SimArgs) -> Result<(), String> {
@@ -205,42 +164,15 @@ fn simulate(s: &SimArgs) -> Result<(), String> {
     };
     let signals = Signals::install().map_err(|e| e.to_string())?;
     let stop = || signals.raised();
-    let bind = if s.tcp.contains(':') {
-        s.tcp.clone()
-    } else {
-        format!("127.0.0.1:{}", s.tcp)
-    };
-    let l = std::net::TcpListener::bind(&bind).map_err(|e| format!("{bind}: {e}"))?;
-    l.set_nonblocking(true).map_err(|e| e.to_string())?;
-    {
-        // Flushed; a reader that went away is not an error.
-        use std::io::Write;
-        let mut o = std::io::stdout();
-        let addr = l.local_addr().map_err(|e| e.to_string())?;
-        let _ = writeln!(o, "tcp {addr}").and_then(|()| o.flush());
-    }
     let epoch = Instant::now();
-    let result = loop {
-        if stop() {
-            break Ok(());
-        }
-        match l.accept() {
-            Ok((c, peer)) => {
-                let _ = c.set_nonblocking(false);
-                let mut p = transport::from_tcp(c, peer.to_string());
-                if let Err(e) = serve::session(p.as_mut(), &mut robot, &faults, epoch, &stop) {
-                    eprintln!("pioneer-link simulate: {peer}: {e}");
-                }
-                if s.once {
-                    break Ok(());
-                }
-            }
-            Err(e) if e.kind() == std::io::ErrorKind::WouldBlock => {
-                std::thread::sleep(Duration::from_millis(10));
-            }
-            Err(e) => break Err(e.to_string()),
-        }
-    };
+    let result = serving::serve_tcp(
+        "pioneer-link simulate",
+        &s.tcp,
+        s.once,
+        &|| {},
+        &stop,
+        &mut |p| serve::session(p, &mut robot, &faults, epoch, &stop),
+    );
     let t = &robot.truth;
     eprintln!(
         "pioneer-link simulate: {} steps, {} in contact, {} commands, {} malformed, {} connections; last command {}",

@@ -148,13 +148,7 @@ impl Pioneer {
     }
 
     fn flush(&mut self) -> Result<(), LinkError> {
-        if !self.out.is_empty() {
-            self.counters.bytes_out += self.out.len() as u64;
-            let r = self.port.write_all(&self.out);
-            self.out.clear();
-            r?;
-        }
-        Ok(())
+        operant_link::transport::send(&mut *self.port, &mut self.out, &mut self.counters.bytes_out)
     }
 
     /// Read what arrives within `wait`, run the state machine, send what it says.

@@ -132,12 +132,7 @@ pub fn delta15(now: u16, before: u16) -> i32 {
 mod tests {
     use super::*;
     use crate::packet;
-
-    fn hex(s: &str) -> Vec<u8> {
-        s.split_whitespace()
-            .map(|b| u8::from_str_radix(b, 16).unwrap())
-            .collect()
-    }
+    use crate::packet::hex;
 
     const EXAMPLE: &str = "FA FB 21 32 E8 03 D0 07 00 04 64 00 78 00 7D 03 00 00 04 01 00 00 02 00 DC 05 03 90 01 00 00 00 00 00 DC F7";
 

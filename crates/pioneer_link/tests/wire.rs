@@ -1,68 +1,36 @@
 //! pioneer-link against the virtual Pioneer 1 over TCP: learning through
 //! the protocol (the simulator's Pioneer bar), and the faults the issue names.
 
-use std::io::{BufRead, BufReader};
-use std::path::{Path, PathBuf};
-use std::process::{Child, Command, Stdio};
+use operant_link::testing::{Peer, run};
+use std::path::Path;
+use std::process::{Command, Stdio};
 use std::time::Duration;
 
 const BIN: &str = env!("CARGO_BIN_EXE_pioneer-link");
 
-struct Sim {
-    child: Child,
-    addr: String,
-    stats: PathBuf,
-}
+/// A running `pioneer-link simulate --tcp 0`: `address` is HOST:PORT.
+struct Sim;
 
 impl Sim {
-    fn start(dir: &Path, seed: u64, extra: &[&str]) -> Sim {
-        let stats = dir.join(format!("truth-{seed}-{}.json", extra.join("_")));
-        let mut child = Command::new(BIN)
-            .args(["simulate", "--tcp", "0", "--seed", &seed.to_string()])
-            .arg("--stats")
-            .arg(&stats)
-            .args(extra)
-            .stdout(Stdio::piped())
-            .stderr(Stdio::null())
-            .spawn()
-            .unwrap();
-        let mut line = String::new();
-        BufReader::new(child.stdout.take().unwrap())
-            .read_line(&mut line)
-            .unwrap();
-        let addr = line
-            .trim()
-            .strip_prefix("tcp ")
-            .expect("tcp line")
-            .to_string();
-        Sim { child, addr, stats }
-    }
-
-    fn finish(mut self) -> serde_json::Value {
-        Command::new("kill")
-            .args(["-TERM", &self.child.id().to_string()])
-            .status()
-            .unwrap();
-        self.child.wait().unwrap();
-        serde_json::from_slice(&std::fs::read(&self.stats).unwrap()).unwrap()
+    fn start(dir: &Path, seed: u64, extra: &[&str]) -> Peer {
+        let seed = seed.to_string();
+        let mut args = vec!["--tcp", "0", "--seed", &seed];
+        args.extend(extra);
+        let name = format!("truth-{seed}-{}.json", extra.join("_"));
+        Peer::start(BIN, dir, &name, &args, 0)
     }
 }
 
 fn link(addr: &str, args: &[&str]) -> (i32, String) {
-    let out = Command::new(BIN)
-        .arg(format!("tcp:{addr}"))
-        .args(args)
-        .output()
-        .unwrap();
-    (
-        out.status.code().unwrap_or(-1),
-        String::from_utf8_lossy(&out.stderr).into_owned(),
-    )
+    let tcp = format!("tcp:{addr}");
+    let mut a = vec![tcp.as_str()];
+    a.extend(args);
+    run(BIN, &a)
 }
 
 fn phase(dir: &Path, seed: u64, args: &[&str]) -> u64 {
     let sim = Sim::start(dir, seed, &["--lockstep"]);
-    let (code, err) = link(&sim.addr, args);
+    let (code, err) = link(&sim.address, args);
     assert_eq!(code, 0, "{err}");
     sim.finish()["contact_steps"].as_u64().unwrap()
 }
@@ -123,7 +91,7 @@ fn fig11_the_pioneer_learns_to_avoid_obstacles_through_the_wire_protocol() {
 fn the_server_dropping_the_connection_stops_the_link_with_a_clear_message() {
     let dir = tempfile::tempdir().unwrap();
     let sim = Sim::start(dir.path(), 1, &["--lockstep", "--fault-drop-after", "100"]);
-    let (code, err) = link(&sim.addr, &["--free-run"]);
+    let (code, err) = link(&sim.address, &["--free-run"]);
     sim.finish();
     assert_eq!(code, 1, "{err}");
     assert!(err.contains("the robot closed the connection"), "{err}");
@@ -135,7 +103,7 @@ fn bad_checksums_are_dropped_and_counted_while_the_loop_goes_on() {
     let sim = Sim::start(dir.path(), 2, &["--fault-bad-checksum-every", "3"]);
     let summary = dir.path().join("s.json");
     let (code, err) = link(
-        &sim.addr,
+        &sim.address,
         &["--steps", "20", "--summary", summary.to_str().unwrap()],
     );
     let truth = sim.finish();
@@ -153,7 +121,7 @@ fn an_idle_controller_still_sends_a_keepalive_every_500_ms() {
     // watchdog (about 2 s) must never see a silence of more than 500 ms.
     let dir = tempfile::tempdir().unwrap();
     let sim = Sim::start(dir.path(), 3, &[]);
-    let (code, err) = link(&sim.addr, &["--period", "2s", "--steps", "2"]);
+    let (code, err) = link(&sim.address, &["--period", "2s", "--steps", "2"]);
     let truth = sim.finish();
     assert_eq!(code, 0, "{err}");
     let gap = truth["max_gap"].as_f64().unwrap();
@@ -166,7 +134,7 @@ fn a_robot_left_open_by_a_dead_client_is_closed_and_synced_again() {
     let dir = tempfile::tempdir().unwrap();
     let sim = Sim::start(dir.path(), 4, &["--fault-stay-open"]);
     let mut first = Command::new(BIN)
-        .arg(format!("tcp:{}", sim.addr))
+        .arg(format!("tcp:{}", sim.address))
         .stderr(Stdio::null())
         .spawn()
         .unwrap();
@@ -174,7 +142,7 @@ fn a_robot_left_open_by_a_dead_client_is_closed_and_synced_again() {
     first.kill().unwrap(); // SIGKILL: no stop, no CLOSE
     first.wait().unwrap();
     std::thread::sleep(Duration::from_millis(200));
-    let (code, err) = link(&sim.addr, &["--steps", "5"]);
+    let (code, err) = link(&sim.address, &["--steps", "5"]);
     let truth = sim.finish();
     assert_eq!(code, 0, "{err}");
     assert_eq!(truth["connections"], 2, "{truth}");
@@ -189,7 +157,7 @@ fn vel_and_rvel_drive_the_robot_too() {
     let dir = tempfile::tempdir().unwrap();
     let sim = Sim::start(dir.path(), 5, &["--lockstep"]);
     let (code, err) = link(
-        &sim.addr,
+        &sim.address,
         &[
             "--drive",
             "vel-rvel",

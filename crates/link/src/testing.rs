@@ -1,0 +1,84 @@
+//! For the link binaries' integration tests: a virtual robot
+//! (`LINK simulate ...`) as a child process, its address from the first
+//! line it prints, its ground truth from `--stats` after SIGTERM.
+
+use std::io::{BufRead, BufReader};
+use std::path::{Path, PathBuf};
+use std::process::{Child, Command, Stdio};
+
+/// A running `simulate`.
+pub struct Peer {
+    child: Child,
+    /// What its first line names after the kind (`pty PATH`, `tcp HOST:PORT`).
+    pub address: String,
+    /// The rest of the lines it printed at start (e.g. `start X Y THETA`).
+    pub lines: Vec<String>,
+    stats: PathBuf,
+}
+
+impl Peer {
+    /// Start `bin simulate ARGS --stats DIR/NAME` and read `extra_lines` more
+    /// lines after the address line.
+    pub fn start(bin: &str, dir: &Path, name: &str, args: &[&str], extra_lines: usize) -> Peer {
+        let stats = dir.join(name);
+        let mut child = Command::new(bin)
+            .arg("simulate")
+            .args(args)
+            .arg("--stats")
+            .arg(&stats)
+            .stdout(Stdio::piped())
+            .stderr(Stdio::null())
+            .spawn()
+            .expect("the simulate binary starts");
+        let mut out = BufReader::new(child.stdout.take().expect("piped"));
+        let mut read = || {
+            let mut l = String::new();
+            out.read_line(&mut l).expect("simulate prints its address");
+            l.trim().to_string()
+        };
+        let first = read();
+        let address = first
+            .split_once(' ')
+            .map(|(_, a)| a.to_string())
+            .unwrap_or_else(|| panic!("no address in {first:?}"));
+        let lines = (0..extra_lines).map(|_| read()).collect();
+        Peer {
+            child,
+            address,
+            lines,
+            stats,
+        }
+    }
+
+    /// The process id (to signal it).
+    pub fn id(&self) -> u32 {
+        self.child.id()
+    }
+
+    /// SIGTERM, wait, and read its ground truth.
+    pub fn finish(mut self) -> serde_json::Value {
+        signal(self.child.id(), "TERM");
+        let _ = self.child.wait();
+        let text = std::fs::read(&self.stats).expect("simulate wrote its --stats file");
+        serde_json::from_slice(&text).expect("the stats file is JSON")
+    }
+}
+
+/// Send a signal by name (`INT`, `TERM`, `KILL`) with kill(1).
+pub fn signal(pid: u32, sig: &str) {
+    let _ = Command::new("kill")
+        .args([format!("-{sig}"), pid.to_string()])
+        .status();
+}
+
+/// Run `bin ARGS` to the end: (exit code, stderr).
+pub fn run(bin: &str, args: &[&str]) -> (i32, String) {
+    let out = Command::new(bin)
+        .args(args)
+        .output()
+        .expect("the link binary runs");
+    (
+        out.status.code().unwrap_or(-1),
+        String::from_utf8_lossy(&out.stderr).into_owned(),
+    )
+}
