@@ -1,0 +1,168 @@
+"""mavlink-link against an independent vehicle: pymavlink speaking for a
+kinematic rover with seven rangefinders in an arena (mav_rover.py). The
+heartbeat, the setpoint's frame, type mask, units and sign, learning to
+avoid obstacles through MAVLink (Fig 11's protocol), and the faults."""
+
+import math
+import os
+import pathlib
+import socket
+import subprocess
+import time
+
+import pytest
+
+from mav_rover import RANGES, Rover
+
+ROOT = pathlib.Path(__file__).resolve().parents[2]
+
+
+def free_udp_port():
+    s = socket.socket(socket.AF_INET, socket.SOCK_DGRAM)
+    s.bind(("127.0.0.1", 0))
+    port = s.getsockname()[1]
+    s.close()
+    return port
+
+
+@pytest.fixture(scope="module")
+def link_exe():
+    subprocess.run(["cargo", "build", "-q", "-p", "mavlink-link"], cwd=ROOT, check=True)
+    return pathlib.Path(os.environ.get("CARGO_TARGET_DIR", ROOT / "target")) / "debug" / "mavlink-link"
+
+
+def run(exe, seed, *args, rover_kw=None, timeout=300):
+    """One link run against a fresh rover: (rover, exit code, stderr)."""
+    port = free_udp_port()
+    cmd = [str(exe), f"udpin:127.0.0.1:{port}", "--ranges", RANGES, *args]
+    p = subprocess.Popen(cmd, stderr=subprocess.PIPE, text=True)
+    time.sleep(0.2)
+    rover = Rover(port, seed, **(rover_kw or {}))
+    rover.start()
+    try:
+        _, err = p.communicate(timeout=timeout)
+    finally:
+        rover.stop()
+    return rover, p.returncode, err
+
+
+def test_heartbeat_frame_type_mask_units_and_sign(link_exe):
+    # A goal 1 m to the left: the first setpoints turn left (counter-clockwise,
+    # a negative MAVLink yaw rate) at cruise speed.
+    rover, code, err = run(link_exe, 3, "goal", "0,1", "--learn", "off", "--steps", "40")
+    assert code == 0, err
+    sp = rover.setpoints
+    assert len(sp) >= 40
+    assert all(s[0] == 8 and s[1] == 0x05E7 for s in sp), "MAV_FRAME_BODY_NED, vx and yaw rate only"
+    assert all(s[5:] == (1, 1) for s in sp), "addressed to the vehicle's ids from its heartbeat"
+    first = sp[0]
+    assert 0.0 < first[2] <= 0.2 + 1e-6 and first[3] == 0.0, f"vx up to the cruise speed, m/s: {first}"
+    assert -2.0 <= first[4] < -0.1, f"a left turn is a negative yaw rate, within --max-turn rad/s: {first}"
+    assert sp[-1][2] == 0.0 and sp[-1][4] == 0.0, "the last setpoint is a stop"
+    # 40 cycles at 100 ms: about 4 s of 1 Hz companion heartbeats.
+    hb = rover.companion_heartbeats
+    assert len(hb) >= 3, hb
+    assert all(h[1:] == (18, 8, 191) for h in hb), "ONBOARD_CONTROLLER, autopilot INVALID, component 191"
+    rate = (len(hb) - 1) / (hb[-1][0] - hb[0][0])
+    assert 0.8 <= rate <= 1.25, f"{rate} Hz"
+    # Sensor rates were asked for: SET_MESSAGE_INTERVAL for DISTANCE_SENSOR at 10 Hz.
+    assert (511, 132.0, 100000.0) in rover.commands, rover.commands
+    # Guided and arming are off by default.
+    assert not any(c[0] in (176, 400) for c in rover.commands)
+
+
+def test_the_rover_learns_to_avoid_obstacles_through_mavlink(link_exe, tmp_path):
+    # Fig 11's protocol through MAVLink: 5 trials; a 500-step run with
+    # learning off from a new start before training and after every 10
+    # training collisions; the median over trials must fall at least tenfold
+    # by 20 training collisions and stay there to 40.
+    curves = []
+    ev = ("wander", "--learn", "off", "--free-run", "--steps", "500")
+    for trial in range(5):
+        w = str(tmp_path / f"w{trial}.json")
+        r, code, err = run(link_exe, 100 + trial, *ev)
+        assert code == 0, err
+        curve = [r.contact_steps]
+        for k in range(1, 5):
+            seed = 10 * trial + k
+            _, code, err = run(link_exe, seed, "explore", "--free-run", "--collisions", "10", "--seed", str(seed), "--weights", w)
+            assert code == 0, err
+            r, code, err = run(link_exe, 1000 * trial + k, *ev, "--weights", w)
+            assert code == 0, err
+            curve.append(r.contact_steps)
+        curves.append(curve)
+    medians = [sorted(c[k] for c in curves)[2] for k in range(5)]
+    print("median collision steps per 500 at 0, 10, 20, 30, 40 training collisions:", medians, curves)
+    assert medians[0] >= 300, curves
+    assert all(m * 10 <= medians[0] for m in medians[2:]), curves
+
+
+def test_wander_goes_straight_at_cruise_speed_and_escapes_turn_in_place(link_exe):
+    # Untrained, nothing near: straight on at 0.2 m/s. In explore, after a
+    # collision the rover backs off at 0.2 m/s and turns in place at
+    # 2 x 0.2 / 0.33 = 1.21 rad/s: vx 0 and that yaw rate.
+    rover, code, err = run(link_exe, 3, "wander", "--learn", "off", "--steps", "3")
+    assert code == 0, err
+    assert rover.setpoints[0][2] == pytest.approx(0.2, abs=1e-6) and rover.setpoints[0][4] == 0.0
+    rover, code, err = run(link_exe, 3, "explore", "--free-run", "--collisions", "2")
+    assert code == 0, err
+    turns = [s for s in rover.setpoints if s[2] == 0.0 and s[4] != 0.0]
+    assert turns and all(abs(s[4]) == pytest.approx(2 * 0.2 / 0.33, rel=1e-5) for s in turns), turns[:3]
+    backs = [s for s in rover.setpoints if s[2] < 0]
+    assert backs and all(s[2] == pytest.approx(-0.2, abs=1e-6) and s[4] == 0.0 for s in backs)
+
+
+def test_a_vehicle_that_stops_heartbeating_gets_a_zero_setpoint_and_the_link_exits(link_exe):
+    t = time.monotonic()
+    rover, code, err = run(link_exe, 4, "wander", "--learn", "off", rover_kw={"heartbeat_for": 2.0}, timeout=30)
+    assert code == 1, err
+    assert "no heartbeat from the vehicle" in err and "link lost" in err, err
+    last = rover.setpoints[-1]
+    assert last[2] == 0.0 and last[4] == 0.0, f"last setpoint {last}"
+    assert time.monotonic() - t < 12
+
+
+def test_malformed_and_crc_failing_bytes_are_survived(link_exe, tmp_path):
+    s = tmp_path / "s.json"
+    rover, code, err = run(
+        link_exe, 5, "wander", "--free-run", "--steps", "300", "--summary", str(s), rover_kw={"garbage_every": 5}
+    )
+    assert code == 0, err
+    assert rover.steps >= 300
+    import json
+
+    summary = json.loads(s.read_text())
+    assert summary["cycles"] == 300
+
+
+def test_range_sensors_are_discovered_when_not_given(link_exe):
+    port = free_udp_port()
+    p = subprocess.Popen([str(link_exe), f"udpin:127.0.0.1:{port}", "--steps", "5"], stderr=subprocess.PIPE, text=True)
+    time.sleep(0.2)
+    rover = Rover(port, 6)
+    rover.start()
+    try:
+        _, err = p.communicate(timeout=30)
+    finally:
+        rover.stop()
+    assert p.returncode == 0, err
+    assert f"range CSs (id:orientation): {RANGES}" in err, err
+
+
+def test_signed_mavlink2_both_ways(link_exe, tmp_path):
+    # The rover signs what it sends and drops anything unsigned; the link
+    # (with the key) signs and accepts only signed messages. A run that
+    # completes proves both directions; without the key the rover takes none
+    # of the link's setpoints (and never moves).
+    key = bytes(range(32))
+    f = tmp_path / "key"
+    f.write_text(key.hex())
+    rover, code, err = run(link_exe, 7, "wander", "--steps", "20", "--signing-key", str(f), rover_kw={"signing_key": key})
+    assert code == 0, err
+    assert len(rover.setpoints) >= 20
+    rover, code, err = run(link_exe, 7, "--steps", "5", rover_kw={"signing_key": key}, timeout=30)
+    assert rover.setpoints == [] and rover.steps == 0, err
+    # A vehicle signing with another key is not heard at all.
+    other = bytes(reversed(range(32)))
+    rover, code, err = run(link_exe, 7, "--steps", "5", "--wait", "2", "--signing-key", str(f), rover_kw={"signing_key": other}, timeout=30)
+    assert code == 1 and "no vehicle heartbeat" in err, err
