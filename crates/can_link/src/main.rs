@@ -1,0 +1,246 @@
+//! `can-link`: drive a CAN rover with the learning controller, or serve a
+//! virtual AgileX behind an SLCAN adapter (`can-link simulate`).
+
+use can_link::bus::{self, BusAddress};
+use can_link::profile::{Agilex, DbcDrive, Odrive, Profile};
+use can_link::rover::{CanRover, Config};
+use can_link::virtual_rover::VirtualAgilex;
+use can_link::{dbc, serve};
+use clap::{Parser, Subcommand};
+use operant_link::{Defaults, LinkArgs, LinkError, Signals, serving, transport};
+use serialport::SerialPort as _;
+use std::path::PathBuf;
+use std::process::ExitCode;
+use std::time::{Duration, Instant};
+
+#[derive(Parser)]
+#[command(
+    name = "can-link",
+    version,
+    about = "Drive a CAN rover (AgileX, ODrive, any DBC) over SocketCAN or SLCAN with the operant learning controller",
+    args_conflicts_with_subcommands = true,
+    subcommand_negates_reqs = true
+)]
+struct Cli {
+    #[command(subcommand)]
+    command: Option<Sub>,
+    /// The bus: socketcan:can0, slcan:/dev/ttyACM0[:BAUD] or slcan:tcp:HOST:PORT.
+    #[arg(required = true)]
+    bus: Option<String>,
+    /// The rover: agilex, odrive or dbc.
+    #[arg(long, default_value = "agilex", value_parser = ["agilex", "odrive", "dbc"])]
+    profile: String,
+    /// Bus bit rate, kbit/s (default: the profile's: AgileX 500, ODrive 250, dbc 500).
+    #[arg(long)]
+    kbit: Option<u32>,
+    /// DBC file for the range signals (and the dbc profile's command signals).
+    #[arg(long)]
+    dbc: Option<PathBuf>,
+    /// Range CSs: DBC signals MESSAGE.SIGNAL,... (metres, cm or mm by their unit).
+    #[arg(long, value_delimiter = ',')]
+    ranges: Vec<String>,
+    /// Range that maps to "nothing near", m.
+    #[arg(long, default_value_t = 0.5)]
+    max_range: f64,
+    /// A range at or below this is a collision, m.
+    #[arg(long, default_value_t = 0.1)]
+    collision_range: f64,
+    /// Track width, m.
+    #[arg(long, default_value_t = 0.33)]
+    track: f64,
+    /// Forward speed, m/s.
+    #[arg(long, default_value_t = 0.2)]
+    cruise: f64,
+    /// Largest wheel speed, m/s.
+    #[arg(long, default_value_t = 0.4)]
+    max_speed: f64,
+    /// ODrive: LEFT,RIGHT node ids.
+    #[arg(long, value_delimiter = ',', default_value = "0,1")]
+    nodes: Vec<u8>,
+    /// ODrive: wheel radius, m.
+    #[arg(long, default_value_t = 0.08)]
+    wheel_radius: f64,
+    /// ODrive: LEFT,RIGHT direction (+1 or -1; a mirrored motor is -1).
+    #[arg(
+        long,
+        value_delimiter = ',',
+        default_value = "1,1",
+        allow_hyphen_values = true
+    )]
+    signs: Vec<f64>,
+    /// dbc profile: wheel speed signals LEFT,RIGHT (m/s).
+    #[arg(long, value_delimiter = ',')]
+    cmd_wheels: Vec<String>,
+    /// dbc profile: forward speed and turn rate signals SPEED,OMEGA.
+    #[arg(long, value_delimiter = ',', conflicts_with = "cmd_wheels")]
+    cmd_speed_omega: Vec<String>,
+    /// dbc profile: a measured forward speed signal (for the stalled-wheels UCS).
+    #[arg(long)]
+    speed_feedback: Option<String>,
+    #[command(flatten)]
+    link: LinkArgs,
+}
+
+#[derive(Subcommand)]
+enum Sub {
+    /// A virtual AgileX behind an SLCAN adapter, backed by the simulator.
+    Simulate(SimArgs),
+}
+
+#[derive(clap::Args)]
+struct SimArgs {
+    /// Serve on a new pty (printed as `pty PATH`).
+    #[arg(long, conflicts_with = "tcp")]
+    pty: bool,
+    /// Serve on TCP: PORT or HOST:PORT (printed as `tcp HOST:PORT`).
+    #[arg(long)]
+    tcp: Option<String>,
+    /// Each 0x111 advances one 100 ms period (deterministic; for tests).
+    #[arg(long)]
+    lockstep: bool,
+    /// Scenario: a built-in name or a TOML file.
+    #[arg(long, default_value = "pioneer_lab")]
+    scenario: String,
+    /// Seed of the start pose and the noise.
+    #[arg(long, default_value_t = 1)]
+    seed: u64,
+    /// Write the ground truth as JSON on exit.
+    #[arg(long)]
+    stats: Option<PathBuf>,
+    /// Fault: raise the e-stop after N motion commands.
+    #[arg(long)]
+    fault_estop_after: Option<u64>,
+}
+
+const DEFAULTS: Defaults = Defaults {
+    name: "can-link",
+    period: Duration::from_millis(100),
+    escape_back: 0.44,
+    node_time: 40.0,
+};
+
+fn main() -> ExitCode {
+    let cli = Cli::parse();
+    match &cli.command {
+        Some(Sub::Simulate(s)) => serving::exit_code("can-link simulate", simulate(s)),
+        None => match drive(&cli) {
+            Ok(code) => ExitCode::from(code as u8),
+            Err(e) => serving::start_failed("can-link", &e),
+        },
+    }
+}
+
+fn drive(cli: &Cli) -> Result<i32, LinkError> {
+    let cfgerr = LinkError::Config;
+    cli.link.behaviour().map_err(cfgerr)?;
+    let addr: BusAddress = cli
+        .bus
+        .as_deref()
+        .unwrap_or_default()
+        .parse()
+        .map_err(cfgerr)?;
+    let db = match &cli.dbc {
+        Some(p) => {
+            let t = std::fs::read_to_string(p)
+                .map_err(|e| LinkError::Config(format!("{}: {e}", p.display())))?;
+            Some(dbc::parse(&t).map_err(|e| LinkError::Config(format!("{}: {e}", p.display())))?)
+        }
+        None => None,
+    };
+    let signal = |s: &str| -> Result<dbc::SignalRef, LinkError> {
+        let d = db
+            .as_ref()
+            .ok_or_else(|| LinkError::Config(format!("{s}: give --dbc FILE")))?;
+        dbc::find(d, s).map_err(LinkError::Config)
+    };
+    let ranges = cli
+        .ranges
+        .iter()
+        .map(|s| signal(s))
+        .collect::<Result<Vec<_>, _>>()?;
+    let profile: Box<dyn Profile> = match cli.profile.as_str() {
+        "odrive" => match (&cli.nodes[..], &cli.signs[..]) {
+            ([l, r], [sl, sr]) if *sl != 0.0 && *sr != 0.0 && cli.wheel_radius > 0.0 => Box::new(
+                Odrive::new((*l, *r), cli.wheel_radius, (sl.signum(), sr.signum())),
+            ),
+            _ => {
+                return Err(LinkError::Config(
+                    "--nodes L,R, --signs ±1,±1 and --wheel-radius > 0".into(),
+                ));
+            }
+        },
+        "dbc" => {
+            let (pair, speed_omega) = match (&cli.cmd_wheels[..], &cli.cmd_speed_omega[..]) {
+                ([l, r], []) => ((signal(l)?, signal(r)?), false),
+                ([], [v, w]) => ((signal(v)?, signal(w)?), true),
+                _ => {
+                    return Err(LinkError::Config(
+                        "the dbc profile needs --cmd-wheels LEFT,RIGHT or --cmd-speed-omega SPEED,OMEGA".into(),
+                    ));
+                }
+            };
+            let fb = cli.speed_feedback.as_deref().map(signal).transpose()?;
+            Box::new(DbcDrive::new(
+                pair,
+                speed_omega,
+                cli.kbit.unwrap_or(500),
+                fb,
+            ))
+        }
+        _ => Box::<Agilex>::default(),
+    };
+    if !(cli.max_range > cli.collision_range && cli.collision_range >= 0.0) {
+        return Err(LinkError::Config(
+            "0 <= --collision-range < --max-range".into(),
+        ));
+    }
+    let cfg = Config {
+        ranges,
+        max_range: cli.max_range,
+        collision_range: cli.collision_range,
+        track: cli.track,
+        cruise: cli.cruise,
+        max_speed: cli.max_speed,
+        sensor_wait: 0.2,
+        sensor_timeout: 2.0,
+    };
+    let signals = Signals::install()?;
+    let bus = bus::open(&addr, cli.kbit.unwrap_or_else(|| profile.kbit()))?;
+    let mut rover = CanRover::start(bus, profile, cfg)?;
+    let summary = operant_link::run(&mut rover, &cli.link, &DEFAULTS, &signals);
+    let (out, inn) = rover.frames();
+    eprintln!("can-link: {out} frames sent, {inn} received");
+    Ok(operant_link::finish(&summary, &cli.link))
+}
+
+fn simulate(s: &SimArgs) -> Result<(), String> {
+    let scenario = operant_sim::Scenario::named(&s.scenario)?;
+    let mut rover = VirtualAgilex::new(&scenario, s.seed, s.lockstep, s.fault_estop_after);
+    let signals = Signals::install().map_err(|e| e.to_string())?;
+    let stop = || signals.raised();
+    let epoch = Instant::now();
+    let result = if let Some(t) = &s.tcp {
+        serving::serve_tcp("can-link simulate", t, false, &|| {}, &stop, &mut |p| {
+            serve::session(p, &mut rover, epoch, &stop)
+        })
+    } else if s.pty {
+        let (master, slave) = serialport::TTYPort::pair().map_err(|e| format!("pty: {e}"))?;
+        serving::say(&format!("pty {}", slave.name().unwrap_or_default()));
+        let mut p = transport::from_serial(Box::new(master), "pty");
+        let r = serve::session(p.as_mut(), &mut rover, epoch, &stop).map_err(|e| e.to_string());
+        drop(slave);
+        r
+    } else {
+        Err("give --pty or --tcp PORT".into())
+    };
+    let t = &rover.truth;
+    eprintln!(
+        "can-link simulate: {} steps, {} in contact, {} motion commands, control mode {}",
+        t.steps, t.contact_steps, t.motion_commands, t.control_mode
+    );
+    if let Some(p) = &s.stats {
+        let text = serde_json::to_vec_pretty(&rover.truth).map_err(|e| e.to_string())?;
+        operant_store::write_atomic(p, &text)?;
+    }
+    result
+}

@@ -1,0 +1,233 @@
+//! A CAN rover: an actuator profile on a bus, paired with a sensor source
+//! (range signals of a DBC on the same bus). `read` waits for every range
+//! CS to report again and lets the profile see every frame (faults stop
+//! the loop); `drive` sends the profile's command and repeats it at the
+//! profile's rate while the loop idles; `stop` sends the profile's stop.
+
+use crate::bus::CanBus;
+use crate::dbc::SignalRef;
+use crate::frame::CanFrame;
+use crate::profile::Profile;
+use operant_core::{Polarity, SensorLayout, Wheels};
+use operant_link::{LinkError, Reading, Robot, WireCounters};
+use std::time::{Duration, Instant};
+
+/// Sensor mapping and timing.
+#[derive(Debug, Clone)]
+pub struct Config {
+    /// Range CSs: DBC signals (converted to metres by their units).
+    pub ranges: Vec<SignalRef>,
+    /// Range that maps to "nothing near", m.
+    pub max_range: f64,
+    /// A range at or below this is a collision, m.
+    pub collision_range: f64,
+    /// Track width, m.
+    pub track: f64,
+    /// Forward speed, m/s.
+    pub cruise: f64,
+    /// Largest wheel speed, m/s.
+    pub max_speed: f64,
+    /// Seconds a read waits for every CS to report again.
+    pub sensor_wait: f64,
+    /// Seconds without a reading of some CS that fail the link (sensor loss).
+    pub sensor_timeout: f64,
+}
+
+/// The rover.
+pub struct CanRover {
+    bus: Box<dyn CanBus>,
+    profile: Box<dyn Profile>,
+    cfg: Config,
+    values: Vec<Option<f64>>,
+    fresh: Vec<bool>,
+    last: Option<(Vec<CanFrame>, Instant)>,
+    commanded: [f64; 2],
+    frames_in: u64,
+    frames_out: u64,
+}
+
+impl CanRover {
+    /// Put the rover under control (the profile's start frames).
+    pub fn start(
+        bus: Box<dyn CanBus>,
+        profile: Box<dyn Profile>,
+        cfg: Config,
+    ) -> Result<Self, LinkError> {
+        if cfg.ranges.is_empty() {
+            return Err(LinkError::Config(
+                "no range sensors: give --dbc FILE and --ranges MESSAGE.SIGNAL,...".into(),
+            ));
+        }
+        let n = cfg.ranges.len();
+        let mut r = Self {
+            bus,
+            profile,
+            cfg,
+            values: vec![None; n],
+            fresh: vec![false; n],
+            last: None,
+            commanded: [0.0; 2],
+            frames_in: 0,
+            frames_out: 0,
+        };
+        for f in r.profile.start() {
+            r.send(&f)?;
+        }
+        Ok(r)
+    }
+
+    /// Frames sent and received so far.
+    pub fn frames(&self) -> (u64, u64) {
+        (self.frames_out, self.frames_in)
+    }
+
+    fn send(&mut self, f: &CanFrame) -> Result<(), LinkError> {
+        self.frames_out += 1;
+        self.bus.send(f)
+    }
+
+    fn handle(&mut self, f: &CanFrame) -> Result<(), LinkError> {
+        self.frames_in += 1;
+        self.profile.on_frame(f)?;
+        for (i, s) in self.cfg.ranges.iter().enumerate() {
+            if s.id == f.id
+                && s.extended == f.extended
+                && let Some(v) = s.decode(&f.data)
+            {
+                self.values[i] = Some(v * s.metres());
+                self.fresh[i] = true;
+            }
+        }
+        Ok(())
+    }
+
+    fn repeat_if_due(&mut self) -> Result<(), LinkError> {
+        if let Some((frames, at)) = &self.last
+            && at.elapsed() >= self.profile.repeat()
+        {
+            let frames = frames.clone();
+            for f in &frames {
+                self.send(f)?;
+            }
+            self.last = Some((frames, Instant::now()));
+        }
+        Ok(())
+    }
+}
+
+impl Robot for CanRover {
+    fn layout(&self) -> (SensorLayout, Wheels) {
+        (
+            SensorLayout {
+                proximity: vec![
+                    Polarity::Range {
+                        max: self.cfg.max_range
+                    };
+                    self.cfg.ranges.len()
+                ],
+                light: vec![],
+            },
+            Wheels {
+                base: self.cfg.track,
+                cruise_speed: self.cfg.cruise,
+                max_speed: self.cfg.max_speed,
+            },
+        )
+    }
+
+    fn read(&mut self, r: &mut Reading) -> Result<(), LinkError> {
+        let start = Instant::now();
+        loop {
+            self.repeat_if_due()?;
+            if let Some(f) = self.bus.recv(Duration::from_millis(5))? {
+                self.handle(&f)?;
+            }
+            if self.fresh.iter().all(|&f| f) {
+                break;
+            }
+            let waited = start.elapsed().as_secs_f64();
+            if waited >= self.cfg.sensor_wait && self.values.iter().all(Option::is_some) {
+                break;
+            }
+            if waited >= self.cfg.sensor_timeout {
+                let silent: Vec<_> = self
+                    .cfg
+                    .ranges
+                    .iter()
+                    .zip(&self.fresh)
+                    .filter(|(_, f)| !**f)
+                    .map(|(s, _)| s.name.as_str())
+                    .collect();
+                return Err(LinkError::Timeout(format!(
+                    "sensor loss: no {} for {:.1} s",
+                    silent.join(", "),
+                    self.cfg.sensor_timeout
+                )));
+            }
+        }
+        r.proximity.clear();
+        r.proximity
+            .extend(self.values.iter().map(|v| v.unwrap_or(self.cfg.max_range)));
+        self.fresh.iter_mut().for_each(|f| *f = false);
+        r.light.clear();
+        let near = r.proximity.iter().any(|&d| d <= self.cfg.collision_range);
+        let asked = self.commanded[0].abs().min(self.commanded[1].abs());
+        let stalled = asked >= 0.05 && self.profile.speed().is_some_and(|s| s < 0.25 * asked);
+        r.collision = near || stalled;
+        r.pose = None;
+        Ok(())
+    }
+
+    fn drive(&mut self, left: f64, right: f64) -> Result<(), LinkError> {
+        let m = self.cfg.max_speed;
+        let peak = left.abs().max(right.abs());
+        let (l, r) = if peak > m {
+            (left * m / peak, right * m / peak)
+        } else {
+            (left, right)
+        };
+        let frames = self.profile.command(l, r, self.cfg.track);
+        for f in &frames {
+            self.send(f)?;
+        }
+        self.commanded = [self.commanded[1], 0.5 * (l + r)];
+        self.last = Some((frames, Instant::now()));
+        Ok(())
+    }
+
+    fn idle(&mut self) -> Result<(), LinkError> {
+        self.repeat_if_due()?;
+        while let Some(f) = self.bus.recv(Duration::ZERO)? {
+            self.handle(&f)?;
+        }
+        Ok(())
+    }
+
+    fn stop(&mut self) -> Result<(), LinkError> {
+        self.last = None;
+        self.commanded = [0.0; 2];
+        let mut r = Ok(());
+        for f in self.profile.stop() {
+            if let Err(e) = self.send(&f) {
+                r = Err(e);
+            }
+        }
+        let _ = self.bus.close();
+        r
+    }
+
+    fn describe_drive(&self, left: f64, right: f64) -> String {
+        format!(
+            "{} command: wheels {left:.3} {right:.3} m/s",
+            self.profile.name()
+        )
+    }
+
+    fn counters(&self) -> WireCounters {
+        // Bytes are the transport's business; the frames are counted in `frames`.
+        WireCounters {
+            garbage: self.bus.bad(),
+            ..WireCounters::default()
+        }
+    }
+}

@@ -1,0 +1,46 @@
+//! The SLCAN adapter side of `can-link simulate`: commands (`C`, `Sn`, `O`,
+//! and whatever else) are acknowledged with CR, frames go to the virtual
+//! rover, and its frames go back as SLCAN lines.
+
+use crate::slcan::{self, Decoder, Event};
+use crate::virtual_rover::VirtualAgilex;
+use operant_link::LinkError;
+use operant_link::transport::Port;
+use std::time::{Duration, Instant};
+
+/// Serve one connection until it closes or `stop`.
+pub fn session(
+    port: &mut dyn Port,
+    rover: &mut VirtualAgilex,
+    epoch: Instant,
+    stop: &dyn Fn() -> bool,
+) -> Result<(), LinkError> {
+    let (mut dec, mut events, mut frames) = (Decoder::default(), Vec::new(), Vec::new());
+    let (mut buf, mut out) = (vec![0u8; 1024], Vec::new());
+    loop {
+        if stop() {
+            return Ok(());
+        }
+        rover.tick(epoch.elapsed().as_secs_f64(), &mut frames);
+        let n = match port.read_some(&mut buf, Duration::from_millis(5)) {
+            Ok(n) => n,
+            Err(LinkError::Closed(_)) => return Ok(()),
+            Err(e) => return Err(e),
+        };
+        dec.push(&buf[..n], &mut events);
+        for e in events.drain(..) {
+            match e {
+                Event::Frame(f) => rover.handle(&f, &mut frames),
+                Event::Other(_) => out.push(b'\r'),
+                Event::Ok | Event::Error => {}
+            }
+        }
+        for f in frames.drain(..) {
+            slcan::encode(&f, &mut out);
+        }
+        if !out.is_empty() {
+            port.write_all(&out)?;
+            out.clear();
+        }
+    }
+}
