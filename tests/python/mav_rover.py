@@ -92,6 +92,7 @@ class Rover(threading.Thread):
         self.companion_heartbeats = []  # (wall time, type, autopilot, component)
         self.commands = []  # (command, param1, param2)
         self.done = threading.Event()
+        self.last_message = 0.0
 
     def ms(self):
         return int((time.monotonic() - self.t0) * 1000) & 0xFFFFFFFF
@@ -153,6 +154,7 @@ class Rover(threading.Thread):
             if msg is None:
                 continue
             heard = True
+            self.last_message = time.monotonic()
             kind = msg.get_type()
             if kind == "HEARTBEAT" and msg.get_srcComponent() == 191:
                 self.companion_heartbeats.append((time.monotonic(), msg.type, msg.autopilot, msg.get_srcComponent()))
@@ -169,6 +171,10 @@ class Rover(threading.Thread):
                 last_sensors = time.monotonic()
 
     def stop(self):
+        # Let the last datagrams (the link's final stop) be read first.
+        deadline = time.monotonic() + 2.0
+        while time.monotonic() - self.last_message < 0.3 and time.monotonic() < deadline:
+            time.sleep(0.05)
         self.done.set()
         self.join(timeout=2)
         self.link.close()

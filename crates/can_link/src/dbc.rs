@@ -75,7 +75,11 @@ impl SignalRef {
             let mut pos = self.start;
             for _ in 0..self.size {
                 v.push(pos);
-                pos = if pos.is_multiple_of(8) { pos + 15 } else { pos - 1 };
+                pos = if pos.is_multiple_of(8) {
+                    pos + 15
+                } else {
+                    pos - 1
+                };
             }
         } else {
             for k in (0..self.size).rev() {

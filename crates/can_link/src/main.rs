@@ -203,6 +203,7 @@ fn drive(cli: &Cli) -> Result<i32, LinkError> {
         max_speed: cli.max_speed,
         sensor_wait: 0.2,
         sensor_timeout: 2.0,
+        repeat_while_reading: !cli.link.free_run,
     };
     let signals = Signals::install()?;
     let bus = bus::open(&addr, cli.kbit.unwrap_or_else(|| profile.kbit()))?;

@@ -31,6 +31,9 @@ pub struct Config {
     pub sensor_wait: f64,
     /// Seconds without a reading of some CS that fail the link (sensor loss).
     pub sensor_timeout: f64,
+    /// Repeat the command at the profile's rate while waiting for sensors
+    /// (off with `--free-run`: a lockstep simulator steps on every command).
+    pub repeat_while_reading: bool,
 }
 
 /// The rover.
@@ -138,7 +141,9 @@ impl Robot for CanRover {
     fn read(&mut self, r: &mut Reading) -> Result<(), LinkError> {
         let start = Instant::now();
         loop {
-            self.repeat_if_due()?;
+            if self.cfg.repeat_while_reading {
+                self.repeat_if_due()?;
+            }
             if let Some(f) = self.bus.recv(Duration::from_millis(5))? {
                 self.handle(&f)?;
             }

@@ -167,6 +167,7 @@ fn drive(cli: &Cli) -> Result<i32, LinkError> {
         arm: cli.arm,
         mavlink1: cli.mavlink1,
         signing_key: cli.signing_key.as_deref().map(key).transpose()?,
+        repeat_while_reading: !cli.link.free_run,
         ..Config::default()
     };
     let signals = Signals::install()?;

@@ -65,6 +65,9 @@ pub struct Config {
     pub mavlink1: bool,
     /// MAVLink 2 signing key.
     pub signing_key: Option<[u8; 32]>,
+    /// Resend the last setpoint at `rate` while waiting for sensors (off with
+    /// `--free-run`: a lockstep vehicle steps on every setpoint).
+    pub repeat_while_reading: bool,
 }
 
 impl Default for Config {
@@ -91,6 +94,7 @@ impl Default for Config {
             arm: false,
             mavlink1: false,
             signing_key: None,
+            repeat_while_reading: true,
         }
     }
 }
@@ -309,8 +313,13 @@ impl Rover {
 
     /// Heartbeat, setpoint stream, lost-link check, then what arrives within `wait`.
     fn pump(&mut self, wait: Duration) -> Result<(), LinkError> {
+        self.pump_with(wait, true)
+    }
+
+    fn pump_with(&mut self, wait: Duration, stream: bool) -> Result<(), LinkError> {
         self.heartbeat_if_due()?;
-        if let Some((v, w, t)) = self.last_setpoint
+        if stream
+            && let Some((v, w, t)) = self.last_setpoint
             && t.elapsed().as_secs_f64() >= 1.0 / self.cfg.rate.max(0.1)
         {
             self.setpoint(v, w)?;
@@ -401,7 +410,7 @@ impl Robot for Rover {
     fn read(&mut self, r: &mut Reading) -> Result<(), LinkError> {
         let start = Instant::now();
         loop {
-            self.pump(Duration::from_millis(5))?;
+            self.pump_with(Duration::from_millis(5), self.cfg.repeat_while_reading)?;
             if self.vehicle.all_fresh() {
                 break;
             }
