@@ -178,3 +178,68 @@ def test_odrive_frames_decode_with_cantools_and_an_axis_error_stops_the_link(can
     assert by_id[0x0D][0]["input_vel"] == pytest.approx(turns, rel=1e-6), "0.2 m/s on a 0.1 m wheel, rev/s"
     assert by_id[0x2D][0]["input_vel"] == pytest.approx(turns, rel=1e-6)
     assert by_id[0x0D][-1]["input_vel"] == 0.0 and by_id[0x2D][-1]["input_vel"] == 0.0
+
+
+def test_ranges_from_a_zenoh_sense_key_and_their_loss_stops_the_link(can_exe, db):
+    # A CAN rover whose range sensors live on another computer: a Python
+    # zenoh peer publishes sense frames (metres) for robot "r1"; can-link
+    # drives on them and stops with a message once they stop coming.
+    import json
+    import socket
+    import time
+
+    import zenoh
+
+    s = socket.socket()
+    s.bind(("127.0.0.1", 0))
+    port = s.getsockname()[1]
+    s.close()
+    conf = zenoh.Config()
+    conf.insert_json5("listen/endpoints", json.dumps([f"tcp/127.0.0.1:{port}"]))
+    conf.insert_json5("scouting/multicast/enabled", "false")
+    z = zenoh.open(conf)
+    publishing = threading.Event()
+    publishing.set()
+
+    def publish():
+        seq = 0
+        while publishing.is_set():
+            seq += 1
+            frame = {"seq": seq, "proximity": [3.0] * 7}
+            z.put("operant/r1/sense", json.dumps(frame), encoding=zenoh.Encoding.APPLICATION_JSON)
+            time.sleep(0.02)
+
+    pub = threading.Thread(target=publish, daemon=True)
+    pub.start()
+    nm = NullModem()
+    rover = Rover(db, nm.paths[1], 500)
+    link = subprocess.Popen(
+        [str(can_exe), f"slcan:{nm.paths[0]}", "--profile", "agilex", "--zenoh-sense", "r1",
+         "--zenoh-connect", f"tcp/127.0.0.1:{port}", "wander", "--learn", "off", "--period", "20ms"],
+        stderr=subprocess.PIPE,
+        text=True,
+    )
+    try:
+        motions = 0
+        while link.poll() is None:
+            got = rover.recv()
+            if got is None:
+                break
+            if got[0] == 0x111:
+                motions += 1
+                if motions == 30:
+                    publishing.clear()  # the sensor node goes away
+        _, err = link.communicate(timeout=10)
+        while rover.recv(timeout=0.5) is not None:
+            pass
+    finally:
+        publishing.clear()
+        rover.bus.shutdown()
+        nm.close()
+        z.close()
+    assert link.returncode == 1, err
+    assert "7 range CSs from operant/r1/sense" in err, err
+    assert "sensor loss: no frame on operant/r1/sense" in err, err
+    moves = [d for f, d in rover.frames if f == 0x111]
+    assert len(moves) >= 30 and moves[0]["linear_speed"] == pytest.approx(0.2)
+    assert rover.frames[-1] == (0x421, {"control_mode": 0}), "standby after the loss"

@@ -3,7 +3,7 @@
 
 use can_link::bus::{self, BusAddress};
 use can_link::profile::{Agilex, DbcDrive, Odrive, Profile};
-use can_link::rover::{CanRover, Config};
+use can_link::rover::{CanRover, Config, Source};
 use can_link::virtual_rover::VirtualAgilex;
 use can_link::{dbc, serve};
 use clap::{Parser, Subcommand};
@@ -39,6 +39,10 @@ struct Cli {
     /// Range CSs: DBC signals MESSAGE.SIGNAL,... (metres, cm or mm by their unit).
     #[arg(long, value_delimiter = ',')]
     ranges: Vec<String>,
+    /// Range CSs from zenoh instead: the `proximity` (m) of the frames on
+    /// `<--zenoh-prefix>/ROBOT/sense` (with --zenoh-connect to reach them).
+    #[arg(long, conflicts_with = "ranges")]
+    zenoh_sense: Option<String>,
     /// Range that maps to "nothing near", m.
     #[arg(long, default_value_t = 0.5)]
     max_range: f64,
@@ -153,11 +157,24 @@ fn drive(cli: &Cli) -> Result<i32, LinkError> {
             .ok_or_else(|| LinkError::Config(format!("{s}: give --dbc FILE")))?;
         dbc::find(d, s).map_err(LinkError::Config)
     };
-    let ranges = cli
-        .ranges
-        .iter()
-        .map(|s| signal(s))
-        .collect::<Result<Vec<_>, _>>()?;
+    let ranges = match &cli.zenoh_sense {
+        None => Source::Dbc(
+            cli.ranges
+                .iter()
+                .map(|s| signal(s))
+                .collect::<Result<Vec<_>, _>>()?,
+        ),
+        Some(robot) => {
+            let o = operant_zenoh_options(&cli.link);
+            let mut src = operant_link::sense_source::SenseSource::open(&o, robot)?;
+            let first = src
+                .latest(Duration::from_secs(5))
+                .ok_or_else(|| LinkError::Timeout(format!("no frame on {} in 5 s", src.key())))?;
+            let n = first.proximity.len();
+            eprintln!("can-link: {n} range CSs from {}", src.key());
+            Source::Zenoh(Box::new(src), n)
+        }
+    };
     let profile: Box<dyn Profile> = match cli.profile.as_str() {
         "odrive" => match (&cli.nodes[..], &cli.signs[..]) {
             ([l, r], [sl, sr]) if *sl != 0.0 && *sr != 0.0 && cli.wheel_radius > 0.0 => Box::new(
@@ -212,6 +229,16 @@ fn drive(cli: &Cli) -> Result<i32, LinkError> {
     let (out, inn) = rover.frames();
     eprintln!("can-link: {out} frames sent, {inn} received");
     Ok(operant_link::finish(&summary, &cli.link))
+}
+
+fn operant_zenoh_options(l: &LinkArgs) -> operant_zenoh::net::Options {
+    operant_zenoh::net::Options {
+        prefix: l.zenoh_prefix.clone(),
+        config_file: l.zenoh_config.clone(),
+        listen: l.zenoh_listen.clone(),
+        connect: l.zenoh_connect.clone(),
+        ..Default::default()
+    }
 }
 
 fn simulate(s: &SimArgs) -> Result<(), String> {

@@ -12,11 +12,27 @@ use operant_core::{Polarity, SensorLayout, Wheels};
 use operant_link::{LinkError, Reading, Robot, WireCounters};
 use std::time::{Duration, Instant};
 
+/// Where the range CSs come from.
+pub enum Source {
+    /// DBC signals on the bus (converted to metres by their units).
+    Dbc(Vec<SignalRef>),
+    /// The `proximity` of frames on a zenoh `sense` key (metres), this many CSs.
+    Zenoh(Box<operant_link::sense_source::SenseSource>, usize),
+}
+
+impl Source {
+    fn len(&self) -> usize {
+        match self {
+            Source::Dbc(v) => v.len(),
+            Source::Zenoh(_, n) => *n,
+        }
+    }
+}
+
 /// Sensor mapping and timing.
-#[derive(Debug, Clone)]
 pub struct Config {
-    /// Range CSs: DBC signals (converted to metres by their units).
-    pub ranges: Vec<SignalRef>,
+    /// Range CSs.
+    pub ranges: Source,
     /// Range that maps to "nothing near", m.
     pub max_range: f64,
     /// A range at or below this is a collision, m.
@@ -43,6 +59,7 @@ pub struct CanRover {
     cfg: Config,
     values: Vec<Option<f64>>,
     fresh: Vec<bool>,
+    updated: Vec<Instant>,
     last: Option<(Vec<CanFrame>, Instant)>,
     commanded: [f64; 2],
     frames_in: u64,
@@ -56,18 +73,19 @@ impl CanRover {
         profile: Box<dyn Profile>,
         cfg: Config,
     ) -> Result<Self, LinkError> {
-        if cfg.ranges.is_empty() {
+        let n = cfg.ranges.len();
+        if n == 0 {
             return Err(LinkError::Config(
-                "no range sensors: give --dbc FILE and --ranges MESSAGE.SIGNAL,...".into(),
+                "no range sensors: give --dbc FILE and --ranges MESSAGE.SIGNAL,..., or --zenoh-sense ROBOT".into(),
             ));
         }
-        let n = cfg.ranges.len();
         let mut r = Self {
             bus,
             profile,
             cfg,
             values: vec![None; n],
             fresh: vec![false; n],
+            updated: vec![Instant::now(); n],
             last: None,
             commanded: [0.0; 2],
             frames_in: 0,
@@ -92,13 +110,17 @@ impl CanRover {
     fn handle(&mut self, f: &CanFrame) -> Result<(), LinkError> {
         self.frames_in += 1;
         self.profile.on_frame(f)?;
-        for (i, s) in self.cfg.ranges.iter().enumerate() {
+        let Source::Dbc(ranges) = &self.cfg.ranges else {
+            return Ok(());
+        };
+        for (i, s) in ranges.iter().enumerate() {
             if s.id == f.id
                 && s.extended == f.extended
                 && let Some(v) = s.decode(&f.data)
             {
                 self.values[i] = Some(v * s.metres());
                 self.fresh[i] = true;
+                self.updated[i] = Instant::now();
             }
         }
         Ok(())
@@ -147,22 +169,47 @@ impl Robot for CanRover {
             if let Some(f) = self.bus.recv(Duration::from_millis(5))? {
                 self.handle(&f)?;
             }
+            if let Source::Zenoh(src, n) = &mut self.cfg.ranges
+                && let Some(frame) = src.latest(Duration::ZERO)
+            {
+                if frame.proximity.len() != *n {
+                    return Err(LinkError::Protocol(format!(
+                        "{}: {} proximity readings, the layout has {n}",
+                        src.key(),
+                        frame.proximity.len()
+                    )));
+                }
+                for (i, v) in frame.proximity.iter().enumerate() {
+                    if v.is_finite() {
+                        self.values[i] = Some(*v);
+                        self.fresh[i] = true;
+                        self.updated[i] = Instant::now();
+                    }
+                }
+            }
             if self.fresh.iter().all(|&f| f) {
                 break;
             }
             let waited = start.elapsed().as_secs_f64();
-            if waited >= self.cfg.sensor_wait && self.values.iter().all(Option::is_some) {
-                break;
+            let oldest = self
+                .updated
+                .iter()
+                .map(|t| t.elapsed().as_secs_f64())
+                .fold(0.0, f64::max);
+            let lost = oldest >= self.cfg.sensor_timeout;
+            if waited >= self.cfg.sensor_wait && self.values.iter().all(Option::is_some) && !lost {
+                break; // the latest, a little stale
             }
-            if waited >= self.cfg.sensor_timeout {
-                let silent: Vec<_> = self
-                    .cfg
-                    .ranges
-                    .iter()
-                    .zip(&self.fresh)
-                    .filter(|(_, f)| !**f)
-                    .map(|(s, _)| s.name.as_str())
-                    .collect();
+            if lost || waited >= self.cfg.sensor_timeout {
+                let silent: Vec<String> = match &self.cfg.ranges {
+                    Source::Dbc(r) => r
+                        .iter()
+                        .zip(&self.updated)
+                        .filter(|(_, t)| t.elapsed().as_secs_f64() >= self.cfg.sensor_timeout)
+                        .map(|(s, _)| s.name.clone())
+                        .collect(),
+                    Source::Zenoh(src, _) => vec![format!("frame on {}", src.key())],
+                };
                 return Err(LinkError::Timeout(format!(
                     "sensor loss: no {} for {:.1} s",
                     silent.join(", "),

@@ -19,6 +19,8 @@ pub mod quantise;
 #[cfg(feature = "zenoh")]
 pub mod remote;
 mod robot;
+#[cfg(feature = "zenoh")]
+pub mod sense_source;
 pub mod serving;
 pub mod stats;
 pub mod testing;

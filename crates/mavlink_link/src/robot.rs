@@ -415,10 +415,11 @@ impl Robot for Rover {
                 break;
             }
             let waited = start.elapsed().as_secs_f64();
-            if self.vehicle.complete() && waited >= self.cfg.sensor_wait {
+            let lost = self.vehicle.oldest(self.now()) >= self.cfg.sensor_timeout;
+            if self.vehicle.complete() && waited >= self.cfg.sensor_wait && !lost {
                 break; // use the latest, a little stale
             }
-            if waited >= self.cfg.sensor_timeout {
+            if lost && waited >= self.cfg.sensor_wait || waited >= self.cfg.sensor_timeout {
                 return Err(LinkError::Timeout(format!(
                     "range sensors silent for {:.1} s",
                     self.cfg.sensor_timeout

@@ -188,6 +188,14 @@ impl Vehicle {
         self.fresh.iter().all(|&f| f)
     }
 
+    /// Seconds since the oldest CS's last reading (infinite if one never came).
+    pub fn oldest(&self, now: f64) -> f64 {
+        self.values
+            .iter()
+            .map(|v| v.map_or(f64::INFINITY, |(_, t)| now - t))
+            .fold(0.0, f64::max)
+    }
+
     /// True when every CS has had a reading.
     pub fn complete(&self) -> bool {
         self.values.iter().all(Option::is_some)
