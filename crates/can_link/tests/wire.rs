@@ -132,8 +132,9 @@ fn sensor_loss_stops_the_link() {
     );
     let t = s.finish();
     assert_eq!(code, 1, "{err}");
+    // Nothing comes after the first report (lockstep, no command yet): both go silent.
     assert!(
-        err.contains("sensor loss: no ODRIVE0_HEARTBEAT.axis_error"),
+        err.contains("sensor loss: no ") && err.contains("ODRIVE0_HEARTBEAT.axis_error for 2.0 s"),
         "{err}"
     );
     assert_eq!(t["control_mode"], 0, "{t}");
