@@ -166,3 +166,13 @@ def test_signed_mavlink2_both_ways(link_exe, tmp_path):
     other = bytes(reversed(range(32)))
     rover, code, err = run(link_exe, 7, "--steps", "5", "--wait", "2", "--signing-key", str(f), rover_kw={"signing_key": other}, timeout=30)
     assert code == 1 and "no vehicle heartbeat" in err, err
+
+
+def test_guided_and_arming_when_asked_and_hold_on_exit(link_exe):
+    rover, code, err = run(link_exe, 8, "--set-mode-guided", "--arm", "wander", "--learn", "off", "--steps", "5")
+    assert code == 0, err
+    cmds = rover.commands
+    assert (176, 1.0, 15.0) in cmds, f"DO_SET_MODE GUIDED: {cmds}"
+    assert (400, 1.0, 0.0) in cmds, f"arm: {cmds}"
+    assert cmds[-1] == (176, 1.0, 4.0), f"HOLD last: {cmds}"
+    assert rover.setpoints[-1][2] == 0.0 and rover.setpoints[-1][4] == 0.0

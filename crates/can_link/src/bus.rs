@@ -235,18 +235,22 @@ mod native {
     }
 }
 
-/// An in-memory bus (tests of the profiles through the trait).
+/// An in-memory bus (tests of the profiles through the trait): what is sent
+/// is kept in a shared list the test holds on to.
 #[derive(Debug, Default)]
 pub struct Loopback {
     /// Frames sent.
-    pub sent: Vec<CanFrame>,
+    pub sent: std::sync::Arc<std::sync::Mutex<Vec<CanFrame>>>,
     /// Frames to receive.
     pub incoming: VecDeque<CanFrame>,
 }
 
 impl CanBus for Loopback {
     fn send(&mut self, f: &CanFrame) -> Result<(), LinkError> {
-        self.sent.push(f.clone());
+        self.sent
+            .lock()
+            .map_err(|_| LinkError::Io("loopback poisoned".into()))?
+            .push(f.clone());
         Ok(())
     }
     fn recv(&mut self, _: Duration) -> Result<Option<CanFrame>, LinkError> {

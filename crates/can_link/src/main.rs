@@ -204,7 +204,7 @@ fn drive(cli: &Cli) -> Result<i32, LinkError> {
                 fb,
             ))
         }
-        _ => Box::<Agilex>::default(),
+        _ => Box::new(Agilex::new(cli.track)),
     };
     if !(cli.max_range > cli.collision_range && cli.collision_range >= 0.0) {
         return Err(LinkError::Config(

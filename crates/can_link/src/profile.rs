@@ -33,6 +33,35 @@ pub trait Profile: Send {
     fn speed(&self) -> Option<f64>;
     /// How often the command must be repeated.
     fn repeat(&self) -> Duration;
+    /// Odometry from where the rover started (x ahead, y left), if it reports it.
+    fn pose(&self) -> Option<operant_link::Pose> {
+        None
+    }
+}
+
+/// Differential odometry from cumulative wheel travel (m), the first reading the origin.
+#[derive(Debug, Clone, Default)]
+pub struct WheelOdometry {
+    last: Option<(f64, f64)>,
+    /// The pose so far.
+    pub pose: Option<operant_link::Pose>,
+}
+
+impl WheelOdometry {
+    /// New cumulative travel of each wheel over a `track` m wide base.
+    pub fn update(&mut self, left: f64, right: f64, track: f64) {
+        let p = self.pose.get_or_insert_with(operant_link::Pose::default);
+        if let Some((l0, r0)) = self.last {
+            let (dl, dr) = (left - l0, right - r0);
+            let (ds, dth) = (0.5 * (dl + dr), (dr - dl) / track);
+            let mid = p.theta + 0.5 * dth;
+            p.x += ds * mid.cos();
+            p.y += ds * mid.sin();
+            let th = p.theta + dth;
+            p.theta = th.sin().atan2(th.cos());
+        }
+        self.last = Some((left, right));
+    }
 }
 
 fn finite(v: f64) -> f64 {
@@ -43,6 +72,9 @@ fn finite(v: f64) -> f64 {
 #[derive(Debug, Default)]
 pub struct Agilex {
     speed: Option<f64>,
+    /// Track width for the odometry, m (set by the rover).
+    pub track: f64,
+    odometry: WheelOdometry,
 }
 
 /// AgileX ids.
@@ -65,6 +97,16 @@ pub fn agilex_motion(v: f64, omega: f64) -> [u8; 8] {
     let a = (finite(omega) * 1000.0).round().clamp(-32768.0, 32767.0) as i16;
     let (l, a) = (l.to_be_bytes(), a.to_be_bytes());
     [l[0], l[1], a[0], a[1], 0, 0, 0, 0]
+}
+
+impl Agilex {
+    /// An AgileX whose odometry uses this track width (m).
+    pub fn new(track: f64) -> Self {
+        Self {
+            track,
+            ..Self::default()
+        }
+    }
 }
 
 impl Profile for Agilex {
@@ -123,6 +165,9 @@ impl Profile for Agilex {
     }
     fn repeat(&self) -> Duration {
         Duration::from_millis(20) // 50 Hz
+    }
+    fn pose(&self) -> Option<operant_link::Pose> {
+        self.odometry.pose
     }
 }
 

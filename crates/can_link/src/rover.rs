@@ -226,7 +226,7 @@ impl Robot for CanRover {
         let asked = self.commanded[0].abs().min(self.commanded[1].abs());
         let stalled = asked >= 0.05 && self.profile.speed().is_some_and(|s| s < 0.25 * asked);
         r.collision = near || stalled;
-        r.pose = None;
+        r.pose = self.profile.pose();
         Ok(())
     }
 
@@ -281,5 +281,82 @@ impl Robot for CanRover {
             garbage: self.bus.bad(),
             ..WireCounters::default()
         }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::bus::Loopback;
+    use crate::profile::Agilex;
+
+    fn ranges() -> Vec<SignalRef> {
+        let text = std::fs::read_to_string(concat!(
+            env!("CARGO_MANIFEST_DIR"),
+            "/../../tests/can/operant_rover.dbc"
+        ))
+        .unwrap();
+        let d = crate::dbc::parse(&text).unwrap();
+        vec![crate::dbc::find(&d, "RANGES_A.range_0").unwrap()]
+    }
+
+    fn cfg() -> Config {
+        Config {
+            ranges: Source::Dbc(ranges()),
+            max_range: 0.5,
+            collision_range: 0.1,
+            track: 0.5,
+            cruise: 0.2,
+            max_speed: 0.4,
+            sensor_wait: 0.0,
+            sensor_timeout: 0.05,
+            repeat_while_reading: false,
+        }
+    }
+
+    fn range_frame(mm: u16) -> CanFrame {
+        let b = mm.to_le_bytes();
+        CanFrame::new(0x6A0, &[b[0], b[1], 0, 0, 0, 0, 0, 0])
+    }
+
+    #[test]
+    fn through_the_bus_trait_start_read_drive_and_stop() {
+        let mut bus = Loopback::default();
+        bus.incoming.push_back(range_frame(80));
+        let sent = std::sync::Arc::clone(&bus.sent);
+        let mut r = CanRover::start(Box::new(bus), Box::new(Agilex::default()), cfg()).unwrap();
+        let mut reading = Reading::default();
+        r.read(&mut reading).unwrap();
+        assert_eq!(reading.proximity, [0.08], "mm by the DBC unit, in metres");
+        assert!(
+            reading.collision,
+            "80 mm is inside the 100 mm collision range"
+        );
+        r.drive(0.3, 0.1).unwrap();
+        r.stop().unwrap();
+        let sent = sent.lock().unwrap().clone();
+        // CAN mode, 0.2 m/s turning right at 0.4 rad/s, zero, standby.
+        let want = [
+            CanFrame::new(0x421, &[1]),
+            CanFrame::new(0x111, &crate::profile::agilex_motion(0.2, -0.4)),
+            CanFrame::new(0x111, &[0; 8]),
+            CanFrame::new(0x421, &[0]),
+        ];
+        assert_eq!(sent, want);
+    }
+
+    #[test]
+    fn a_silent_sensor_is_a_sensor_loss() {
+        let r = CanRover::start(
+            Box::new(Loopback::default()),
+            Box::new(Agilex::default()),
+            cfg(),
+        );
+        let mut r = r.unwrap();
+        let e = r.read(&mut Reading::default()).unwrap_err();
+        assert!(
+            e.to_string().contains("sensor loss: no RANGES_A.range_0"),
+            "{e}"
+        );
     }
 }

@@ -46,6 +46,7 @@ pub struct VirtualAgilex {
     lockstep: bool,
     sim_time: f64,
     estop_after: Option<u64>,
+    travel: (f64, f64),
     count: u8,
     /// The truth so far.
     pub truth: Truth,
@@ -62,6 +63,7 @@ impl VirtualAgilex {
             lockstep,
             sim_time: 0.0,
             estop_after,
+            travel: (0.0, 0.0),
             count: 0,
             truth: Truth::default(),
         }
@@ -69,6 +71,12 @@ impl VirtualAgilex {
 
     fn step(&mut self) {
         self.blocked = self.world.drive(self.wheels.0, self.wheels.1);
+        // Encoders: the wheels' travel (a blocked rover's wheels stall).
+        if !self.blocked {
+            let dt = self.world.body.dt;
+            self.travel.0 += self.wheels.0 * dt;
+            self.travel.1 += self.wheels.1 * dt;
+        }
         self.truth.steps += 1;
         self.truth.contact_steps += u64::from(self.blocked);
     }
@@ -94,6 +102,12 @@ impl VirtualAgilex {
         out.push(CanFrame::new(
             agilex::MOTION_STATE,
             &agilex_motion(0.5 * (l + r), (r - l) / base),
+        ));
+        let mm = |m: f64| ((m * 1000.0).round() as i64 as i32).to_be_bytes();
+        let (l, r) = (mm(self.travel.0), mm(self.travel.1));
+        out.push(CanFrame::new(
+            agilex::ODOMETRY,
+            &[l[0], l[1], l[2], l[3], r[0], r[1], r[2], r[3]],
         ));
         let state = u8::from(self.truth.estop);
         self.count = self.count.wrapping_add(1);

@@ -158,3 +158,36 @@ fn socketcan_on_vcan0_where_the_kernel_has_one() {
     let got = rx.recv(std::time::Duration::from_secs(1)).unwrap();
     assert_eq!(got, Some(f));
 }
+
+#[test]
+fn slcan_over_tcp_drives_the_virtual_rover_too() {
+    let dir = tempfile::tempdir().unwrap();
+    let s = Peer::start(
+        BIN,
+        dir.path(),
+        "tcp.json",
+        &["--tcp", "0", "--lockstep"],
+        0,
+    );
+    let bus = format!("slcan:tcp:{}", s.address);
+    let d = dbc();
+    let (code, err) = run(
+        BIN,
+        &[
+            &bus,
+            "--profile",
+            "agilex",
+            "--dbc",
+            &d,
+            "--ranges",
+            RANGES,
+            "--free-run",
+            "--steps",
+            "20",
+        ],
+    );
+    let t = s.finish();
+    assert_eq!(code, 0, "{err}");
+    assert_eq!(t["motion_commands"], 21, "20 cycles and the stop: {t}");
+    assert_eq!(t["control_mode"], 0, "{t}");
+}
