@@ -91,6 +91,20 @@ class Rover:
         return msg.arbitration_id, decoded
 
 
+def exchange(link, rover, on_frame):
+    """Answer can-link's frames until it exits; then read what it sent last.
+    Returns its stderr."""
+    while link.poll() is None:
+        got = rover.recv()
+        if got is None:
+            break
+        on_frame(*got)
+    _, err = link.communicate(timeout=10)
+    while rover.recv(timeout=0.5) is not None:
+        pass
+    return err
+
+
 def start(exe, path, *args):
     return subprocess.Popen(
         [str(exe), f"slcan:{path}", "--dbc", str(DBC_PATH), "--ranges", RANGES, *args],
@@ -103,24 +117,21 @@ def test_agilex_frames_decode_with_cantools_and_an_e_stop_stops_the_link(can_exe
     nm = NullModem()
     rover = Rover(db, nm.paths[1], 500)
     link = start(can_exe, nm.paths[0], "--profile", "agilex", "wander", "--learn", "off", "--period", "20ms")
+    motions = 0
+
+    def on_frame(fid, d):
+        nonlocal motions
+        if fid == 0x421 and d["control_mode"] == 1:
+            rover.ranges()
+        elif fid == 0x111:
+            motions += 1
+            rover.send("AGILEX_MOTION_STATE", linear_speed=d["linear_speed"], angular_speed=d["angular_speed"])
+            # An e-stop after 10 motion commands.
+            rover.send("AGILEX_SYSTEM_STATE", vehicle_state=1 if motions >= 10 else 0, control_mode=1, battery_voltage=25.0)
+            rover.ranges()
+
     try:
-        motions = 0
-        while link.poll() is None:
-            got = rover.recv()
-            if got is None:
-                break
-            fid, d = got
-            if fid == 0x421 and d["control_mode"] == 1:
-                rover.ranges()
-            elif fid == 0x111:
-                motions += 1
-                rover.send("AGILEX_MOTION_STATE", linear_speed=d["linear_speed"], angular_speed=d["angular_speed"])
-                # An e-stop after 10 motion commands.
-                rover.send("AGILEX_SYSTEM_STATE", vehicle_state=1 if motions >= 10 else 0, control_mode=1, battery_voltage=25.0)
-                rover.ranges()
-        _, err = link.communicate(timeout=10)
-        while rover.recv(timeout=0.5) is not None:
-            pass
+        err = exchange(link, rover, on_frame)
     finally:
         rover.bus.shutdown()
         nm.close()
@@ -143,24 +154,20 @@ def test_odrive_frames_decode_with_cantools_and_an_axis_error_stops_the_link(can
         can_exe, nm.paths[0], "--profile", "odrive", "--nodes", "0,1", "--wheel-radius", "0.1",
         "wander", "--learn", "off", "--period", "20ms",
     )
-    try:
-        vels = 0
-        while link.poll() is None:
-            got = rover.recv()
-            if got is None:
-                break
-            fid, d = got
-            if fid in (0x07, 0x27) and d["axis_requested_state"] == 8:
+    vels = 0
+
+    def on_frame(fid, d):
+        nonlocal vels
+        if fid in (0x07, 0x27) and d["axis_requested_state"] == 8:
+            rover.ranges()
+        elif fid in (0x0D, 0x2D):
+            vels += 1
+            if fid == 0x2D:
+                rover.send("ODRIVE1_HEARTBEAT", axis_error=0x800 if vels >= 20 else 0, axis_state=8)
                 rover.ranges()
-            elif fid in (0x0D, 0x2D):
-                vels += 1
-                if fid == 0x2D:
-                    err = 0x800 if vels >= 20 else 0
-                    rover.send("ODRIVE1_HEARTBEAT", axis_error=err, axis_state=8)
-                    rover.ranges()
-        _, err = link.communicate(timeout=10)
-        while rover.recv(timeout=0.5) is not None:
-            pass
+
+    try:
+        err = exchange(link, rover, on_frame)
     finally:
         rover.bus.shutdown()
         nm.close()
@@ -219,19 +226,17 @@ def test_ranges_from_a_zenoh_sense_key_and_their_loss_stops_the_link(can_exe, db
         stderr=subprocess.PIPE,
         text=True,
     )
+    motions = 0
+
+    def on_frame(fid, d):
+        nonlocal motions
+        if fid == 0x111:
+            motions += 1
+            if motions == 30:
+                publishing.clear()  # the sensor node goes away
+
     try:
-        motions = 0
-        while link.poll() is None:
-            got = rover.recv()
-            if got is None:
-                break
-            if got[0] == 0x111:
-                motions += 1
-                if motions == 30:
-                    publishing.clear()  # the sensor node goes away
-        _, err = link.communicate(timeout=10)
-        while rover.recv(timeout=0.5) is not None:
-            pass
+        err = exchange(link, rover, on_frame)
     finally:
         publishing.clear()
         rover.bus.shutdown()

@@ -125,13 +125,11 @@ const DEFAULTS: Defaults = Defaults {
 
 fn main() -> ExitCode {
     let cli = Cli::parse();
-    match &cli.command {
-        Some(Sub::Simulate(s)) => serving::exit_code("can-link simulate", simulate(s)),
-        None => match drive(&cli) {
-            Ok(code) => ExitCode::from(code as u8),
-            Err(e) => serving::start_failed("can-link", &e),
-        },
-    }
+    let sim = match &cli.command {
+        Some(Sub::Simulate(s)) => Some(|| simulate(s)),
+        None => None,
+    };
+    serving::main("can-link", sim, || drive(&cli))
 }
 
 fn drive(cli: &Cli) -> Result<i32, LinkError> {

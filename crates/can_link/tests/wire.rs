@@ -2,7 +2,7 @@
 //! learning through CAN (the simulator's Pioneer-sized bar), the e-stop,
 //! and SocketCAN on a real vcan0 where the kernel has one.
 
-use operant_link::testing::{Peer, run};
+use operant_link::testing::{Peer, fig11_curves, run};
 use std::path::Path;
 
 const BIN: &str = env!("CARGO_BIN_EXE_can-link");
@@ -55,40 +55,10 @@ fn fig11_a_simulated_agilex_learns_to_avoid_obstacles_through_slcan() {
     // rover is the simulator's Pioneer-sized body; every command is a 0x111
     // frame and every range a DBC signal, through SLCAN on a pty.
     let dir = tempfile::tempdir().unwrap();
-    let eval = ["wander", "--learn", "off", "--steps", "500"];
-    let mut curves = vec![];
-    for trial in 0..5u64 {
-        let w = dir.path().join(format!("w{trial}.json"));
-        let w = w.to_str().unwrap();
-        let mut eval_w = eval.to_vec();
-        eval_w.extend(["--weights", w]);
-        let mut curve = vec![phase(dir.path(), 1000 * trial, &eval)];
-        for k in 1..=4u64 {
-            let seed = (100 * trial + k).to_string();
-            phase(
-                dir.path(),
-                100 * trial + k,
-                &[
-                    "explore",
-                    "--collisions",
-                    "10",
-                    "--seed",
-                    &seed,
-                    "--weights",
-                    w,
-                ],
-            );
-            curve.push(phase(dir.path(), 1000 * trial + k, &eval_w));
-        }
-        curves.push(curve);
-    }
-    let medians: Vec<u64> = (0..5)
-        .map(|k| {
-            let mut v: Vec<u64> = curves.iter().map(|c| c[k]).collect();
-            v.sort_unstable();
-            v[2]
-        })
-        .collect();
+    let d = dir.path().to_path_buf();
+    let (curves, medians) = fig11_curves(dir.path(), 5, 4, 10, &mut |seed, args| {
+        phase(&d, seed, args)
+    });
     eprintln!(
         "median collision steps per 500 at 0, 10, 20, 30, 40 training collisions: {medians:?} {curves:?}"
     );

@@ -106,13 +106,11 @@ const DEFAULTS: Defaults = Defaults {
 
 fn main() -> ExitCode {
     let cli = Cli::parse();
-    match &cli.command {
-        Some(Sub::Simulate(s)) => serving::exit_code("khepera-link simulate", simulate(s)),
-        None => match drive(&cli) {
-            Ok(code) => ExitCode::from(code as u8),
-            Err(e) => serving::start_failed("khepera-link", &e),
-        },
-    }
+    let sim = match &cli.command {
+        Some(Sub::Simulate(s)) => Some(|| simulate(s)),
+        None => None,
+    };
+    serving::main("khepera-link", sim, || drive(&cli))
 }
 
 fn drive(cli: &Cli) -> Result<i32, LinkError> {

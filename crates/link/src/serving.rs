@@ -43,6 +43,22 @@ pub fn start_failed(name: &str, e: &crate::LinkError) -> std::process::ExitCode 
     })
 }
 
+/// A link binary's `main`: its `simulate` subcommand if given (0, or 1 and
+/// the error), else the link (its loop's exit code, or `start_failed`).
+pub fn main(
+    name: &str,
+    simulate: Option<impl FnOnce() -> Result<(), String>>,
+    drive: impl FnOnce() -> Result<i32, crate::LinkError>,
+) -> std::process::ExitCode {
+    match simulate {
+        Some(sim) => exit_code(&format!("{name} simulate"), sim()),
+        None => match drive() {
+            Ok(code) => std::process::ExitCode::from(code.clamp(0, 255) as u8),
+            Err(e) => start_failed(name, &e),
+        },
+    }
+}
+
 /// 0 for Ok; the error printed after `name` and 1 otherwise.
 pub fn exit_code(name: &str, r: Result<(), String>) -> std::process::ExitCode {
     match r {

@@ -93,10 +93,9 @@ const DEFAULTS: Defaults = Defaults {
 
 fn main() -> ExitCode {
     let cli = Cli::parse();
-    match drive(&cli) {
-        Ok(code) => ExitCode::from(code as u8),
-        Err(e) => serving::start_failed("mavlink-link", &e),
-    }
+    serving::main("mavlink-link", None::<fn() -> Result<(), String>>, || {
+        drive(&cli)
+    })
 }
 
 fn key(path: &std::path::Path) -> Result<[u8; 32], LinkError> {

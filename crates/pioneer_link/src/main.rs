@@ -102,13 +102,11 @@ const DEFAULTS: Defaults = Defaults {
 
 fn main() -> ExitCode {
     let cli = Cli::parse();
-    match &cli.command {
-        Some(Sub::Simulate(s)) => serving::exit_code("pioneer-link simulate", simulate(s)),
-        None => match drive(&cli) {
-            Ok(code) => ExitCode::from(code as u8),
-            Err(e) => serving::start_failed("pioneer-link", &e),
-        },
-    }
+    let sim = match &cli.command {
+        Some(Sub::Simulate(s)) => Some(|| simulate(s)),
+        None => None,
+    };
+    serving::main("pioneer-link", sim, || drive(&cli))
 }
 
 fn drive(cli: &Cli) -> Result<i32, LinkError> {

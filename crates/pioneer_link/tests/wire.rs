@@ -1,7 +1,7 @@
 //! pioneer-link against the virtual Pioneer 1 over TCP: learning through
 //! the protocol (the simulator's Pioneer bar), and the faults the issue names.
 
-use operant_link::testing::{Peer, run};
+use operant_link::testing::{Peer, fig11_curves, run};
 use std::path::Path;
 use std::process::{Command, Stdio};
 use std::time::Duration;
@@ -45,40 +45,12 @@ fn fig11_the_pioneer_learns_to_avoid_obstacles_through_the_wire_protocol() {
     // Every frame and command crosses PSOS packets over TCP; each phase is
     // a fresh virtual robot, the learned state carried in the weights file.
     let dir = tempfile::tempdir().unwrap();
-    let eval = ["wander", "--learn", "off", "--free-run", "--steps", "500"];
-    let mut curves = vec![];
-    for trial in 0..5u64 {
-        let w = dir.path().join(format!("w{trial}.json"));
-        let w = w.to_str().unwrap();
-        let mut eval_w = eval.to_vec();
-        eval_w.extend(["--weights", w]);
-        let mut curve = vec![phase(dir.path(), 1000 * trial, &eval)];
-        for k in 1..=12u64 {
-            let seed = (100 * trial + k).to_string();
-            phase(
-                dir.path(),
-                100 * trial + k,
-                &[
-                    "explore",
-                    "--free-run",
-                    "--collisions",
-                    "5",
-                    "--seed",
-                    &seed,
-                    "--weights",
-                    w,
-                ],
-            );
-            curve.push(phase(dir.path(), 1000 * trial + k, &eval_w));
-        }
-        curves.push(curve);
-    }
-    let median = |k: usize| {
-        let mut v: Vec<u64> = curves.iter().map(|c| c[k]).collect();
-        v.sort_unstable();
-        v[v.len() / 2]
-    };
-    let medians: Vec<u64> = (0..=12).map(median).collect();
+    let d = dir.path().to_path_buf();
+    let (curves, medians) = fig11_curves(dir.path(), 5, 12, 5, &mut |seed, args| {
+        let mut a = args.to_vec();
+        a.push("--free-run");
+        phase(&d, seed, &a)
+    });
     eprintln!("median collision steps per 500, every 5 training collisions: {medians:?}");
     assert!(medians[0] >= 400, "untrained {curves:?}");
     assert!(
