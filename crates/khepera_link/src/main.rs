@@ -106,10 +106,10 @@ const DEFAULTS: Defaults = Defaults {
 
 fn main() -> ExitCode {
     let cli = Cli::parse();
-    let sim = match &cli.command {
-        Some(Sub::Simulate(s)) => Some(|| simulate(s)),
-        None => None,
-    };
+    let sim = cli
+        .command
+        .as_ref()
+        .map(|Sub::Simulate(s)| move || simulate(s));
     serving::main("khepera-link", sim, || drive(&cli))
 }
 

@@ -102,10 +102,10 @@ const DEFAULTS: Defaults = Defaults {
 
 fn main() -> ExitCode {
     let cli = Cli::parse();
-    let sim = match &cli.command {
-        Some(Sub::Simulate(s)) => Some(|| simulate(s)),
-        None => None,
-    };
+    let sim = cli
+        .command
+        .as_ref()
+        .map(|Sub::Simulate(s)| move || simulate(s));
     serving::main("pioneer-link", sim, || drive(&cli))
 }
 
