@@ -89,6 +89,26 @@ pub fn encoding(f: Format) -> Encoding {
     }
 }
 
+/// A declared publisher per robot's command key: zenoh resolves a declared
+/// publisher's route once, where a plain `put` matches the key against every
+/// resource on each call (the cost that grows with the fleet).
+fn cmd_publisher<'a>(
+    session: &zenoh::Session,
+    publishers: &'a mut std::collections::HashMap<String, zenoh::pubsub::Publisher<'static>>,
+    key: String,
+) -> Option<&'a zenoh::pubsub::Publisher<'static>> {
+    if !publishers.contains_key(&key) {
+        let p = session
+            .declare_publisher(key.clone())
+            .congestion_control(CongestionControl::Block)
+            .express(true)
+            .wait()
+            .ok()?;
+        publishers.insert(key.clone(), p);
+    }
+    publishers.get(&key)
+}
+
 fn put_as(session: &zenoh::Session, key: &str, value: &impl serde::Serialize, f: Format) {
     if let Ok(bytes) = f.encode(value) {
         let _ = session
@@ -125,6 +145,7 @@ pub fn serve(o: &Options, config: Config) -> Result<Running, String> {
         let (s, k, svc, stop) = (session.clone(), keys.clone(), service.clone(), stop.clone());
         threads.push(std::thread::spawn(move || {
             let mut tokens = BTreeMap::new();
+            let mut publishers = std::collections::HashMap::new();
             let _keep = service_token;
             while !stop.load(Ordering::Relaxed) {
                 let Ok(Some(sample)) = sub.recv_timeout(Duration::from_millis(50)) else {
@@ -146,7 +167,14 @@ pub fn serve(o: &Options, config: Config) -> Result<Running, String> {
                     .lock()
                     .map(|mut g| g.on_sense_as(robot, &bytes, format, now));
                 match answer {
-                    Ok(Answer::Cmd(c)) => put_as(&s, &k.key(robot, "cmd"), &c, format),
+                    Ok(Answer::Cmd(c)) => {
+                        if let (Ok(bytes), Some(p)) = (
+                            format.encode(&c),
+                            cmd_publisher(&s, &mut publishers, k.key(robot, "cmd")),
+                        ) {
+                            let _ = p.put(bytes).encoding(encoding(format)).wait();
+                        }
+                    }
                     Ok(Answer::Error(e)) => put_as(&s, &k.key(robot, "error"), &e, format),
                     Err(_) => continue,
                 }

@@ -1,0 +1,189 @@
+//! Capacity: ROBOTS robots at HZ frames per second each on one service
+//! process over loopback TCP, for SECONDS. Robots are spread over a few
+//! client sessions (one thread each, frames paced on a fixed schedule); one
+//! subscriber on `operant/*/cmd` matches every command to its frame by robot
+//! and `seq`. Prints frames sent, commands received, frames lost, and the
+//! round trip's p50, p99 and max:
+//! `cargo run --release -p operant-zenoh --example fleet [ROBOTS] [HZ] [SECONDS] [SESSIONS]`.
+
+use operant_zenoh::messages::{Cmd, Sense};
+use operant_zenoh::net::{Options, serve, zenoh_config};
+use std::collections::HashMap;
+use std::sync::{Arc, Mutex};
+use std::time::{Duration, Instant};
+use zenoh::Wait;
+use zenoh::bytes::Encoding;
+use zenoh::qos::CongestionControl;
+
+fn arg(k: usize, default: f64) -> f64 {
+    std::env::args()
+        .nth(k)
+        .and_then(|s| s.parse().ok())
+        .unwrap_or(default)
+}
+
+fn main() {
+    let (robots, hz, seconds, sessions) = (
+        arg(1, 1000.0) as usize,
+        arg(2, 20.0),
+        arg(3, 10.0),
+        arg(4, 4.0) as usize,
+    );
+    let port = std::net::TcpListener::bind("127.0.0.1:0")
+        .unwrap()
+        .local_addr()
+        .unwrap()
+        .port();
+    let server = Options {
+        listen: vec![format!("tcp/127.0.0.1:{port}")],
+        save_every: 0.0,
+        ..Options::default()
+    };
+    let config = operant_zenoh::service::Config {
+        watchdog: 60.0,
+        ..Default::default()
+    };
+    let running = serve(&server, config).unwrap();
+    let client = Options {
+        connect: vec![format!("tcp/127.0.0.1:{port}")],
+        ..Options::default()
+    };
+
+    // Send times by (robot, seq); the subscriber takes them out as commands come.
+    let sent: Arc<Mutex<HashMap<(usize, u64), Instant>>> = Arc::default();
+    let rtts: Arc<Mutex<Vec<f64>>> = Arc::default();
+    let joined: Arc<std::sync::atomic::AtomicUsize> = Arc::default();
+    let listener = zenoh::open(zenoh_config(&client).unwrap()).wait().unwrap();
+    let sub = {
+        let (sent, rtts, joined) = (Arc::clone(&sent), Arc::clone(&rtts), Arc::clone(&joined));
+        listener
+            .declare_subscriber("operant/*/cmd")
+            .callback(move |s| {
+                let now = Instant::now();
+                let robot: usize = s
+                    .key_expr()
+                    .as_str()
+                    .split('/')
+                    .nth(1)
+                    .and_then(|r| r[1..].parse().ok())
+                    .unwrap_or(usize::MAX);
+                let Ok(c) = serde_json::from_slice::<Cmd>(&s.payload().to_bytes()) else {
+                    return;
+                };
+                if c.seq == 0 {
+                    joined.fetch_add(1, std::sync::atomic::Ordering::Relaxed);
+                } else if let Some(t) = sent.lock().unwrap().remove(&(robot, c.seq)) {
+                    rtts.lock().unwrap().push((now - t).as_secs_f64());
+                }
+            })
+            .wait()
+            .unwrap()
+    };
+    std::thread::sleep(Duration::from_millis(500));
+    // Warm-up, not measured: every robot joins with one frame (seq 0), and the
+    // run starts once the service has answered them all (a fleet comes up
+    // over time; zenoh's declarations for a new robot cost more than its frames).
+    let barrier = Arc::new(std::sync::Barrier::new(sessions + 1));
+    let go = Arc::new(std::sync::OnceLock::<Instant>::new());
+    let period = Duration::from_secs_f64(1.0 / hz);
+    let ticks = (seconds * hz) as u64;
+    let per = robots.div_ceil(sessions);
+    let threads: Vec<_> = (0..sessions)
+        .map(|k| {
+            let (client, sent, barrier, go) = (
+                client.clone(),
+                Arc::clone(&sent),
+                Arc::clone(&barrier),
+                Arc::clone(&go),
+            );
+            std::thread::spawn(move || {
+                let s = zenoh::open(zenoh_config(&client).unwrap()).wait().unwrap();
+                let ids: Vec<usize> = (k * per..((k + 1) * per).min(robots)).collect();
+                // Each robot declares its publisher once, as a robot on zenoh would.
+                let pubs: Vec<_> = ids
+                    .iter()
+                    .map(|r| {
+                        s.declare_publisher(format!("operant/r{r}/sense"))
+                            .encoding(Encoding::APPLICATION_JSON)
+                            .congestion_control(CongestionControl::Block)
+                            .wait()
+                            .unwrap()
+                    })
+                    .collect();
+                let frame = |seq: u64| Sense {
+                    seq,
+                    time: seq as f64 / hz,
+                    proximity: vec![0.0, 300.0, 500.0, 0.0, 0.0, 0.0, 0.0, 0.0],
+                    light: vec![480.0; 8],
+                    collision: seq.is_multiple_of(40),
+                    target_angle: 0.0,
+                    explore_node: None,
+                    layout: None,
+                };
+                for p in &pubs {
+                    p.put(serde_json::to_vec(&frame(0)).unwrap())
+                        .wait()
+                        .unwrap();
+                }
+                barrier.wait();
+                let start = *go.wait();
+                let mut late = Duration::ZERO;
+                for tick in 0..ticks {
+                    let due = start + period * tick as u32;
+                    if let Some(wait) = due.checked_duration_since(Instant::now()) {
+                        std::thread::sleep(wait);
+                    } else {
+                        late = late.max(Instant::now() - due);
+                    }
+                    for (r, publisher) in ids.iter().zip(&pubs) {
+                        let bytes = serde_json::to_vec(&frame(tick + 1)).unwrap();
+                        sent.lock().unwrap().insert((*r, tick + 1), Instant::now());
+                        publisher.put(bytes).wait().unwrap();
+                    }
+                }
+                late
+            })
+        })
+        .collect();
+    barrier.wait();
+    let t = Instant::now();
+    while joined.load(std::sync::atomic::Ordering::Relaxed) < robots
+        && t.elapsed() < Duration::from_secs(120)
+    {
+        std::thread::sleep(Duration::from_millis(50));
+    }
+    let warm = t.elapsed();
+    let _ = go.set(Instant::now() + Duration::from_millis(200));
+    let late = threads
+        .into_iter()
+        .map(|t| t.join().unwrap())
+        .max()
+        .unwrap_or_default();
+    std::thread::sleep(Duration::from_secs(2)); // the last commands
+    drop(sub);
+    let frames = robots as u64 * ticks;
+    let mut r = rtts.lock().unwrap().clone();
+    r.sort_by(f64::total_cmp);
+    let q = |p: f64| {
+        if r.is_empty() {
+            f64::NAN
+        } else {
+            r[((r.len() - 1) as f64 * p).round() as usize] * 1e3
+        }
+    };
+    println!(
+        "warm-up: {} of {robots} robots answered in {:.1} s",
+        joined.load(std::sync::atomic::Ordering::Relaxed),
+        warm.as_secs_f64()
+    );
+    println!(
+        "robots {robots} at {hz} Hz for {seconds} s over {sessions} sessions: {frames} frames, {} commands, {} lost; round trip p50 {:.2} ms, p99 {:.2} ms, max {:.2} ms; senders at most {:.1} ms late",
+        r.len(),
+        frames - r.len() as u64,
+        q(0.5),
+        q(0.99),
+        q(1.0),
+        late.as_secs_f64() * 1e3
+    );
+    running.stop().unwrap();
+}
