@@ -3,7 +3,7 @@
 //! it teaches the robot as the embedded controller does.
 
 use operant_link::testing::{Peer, run};
-use operant_zenoh::net::{Options, serve};
+use operant_zenoh::net::serve_loopback;
 use operant_zenoh::service::Config;
 
 const BIN: &str = env!("CARGO_BIN_EXE_khepera-link");
@@ -31,25 +31,12 @@ fn phase(seed: u64, endpoint: &str, args: &[&str], dir: &std::path::Path) -> u64
 
 #[test]
 fn explore_through_the_zenoh_service_teaches_the_robot_to_avoid_obstacles() {
-    let port = std::net::TcpListener::bind("127.0.0.1:0")
-        .unwrap()
-        .local_addr()
-        .unwrap()
-        .port();
-    let server = Options {
-        listen: vec![format!("tcp/127.0.0.1:{port}")],
-        save_every: 0.0,
-        ..Options::default()
-    };
-    let running = serve(
-        &server,
-        Config {
-            watchdog: 30.0,
-            ..Config::default()
-        },
-    )
+    let (running, client) = serve_loopback(Config {
+        watchdog: 30.0,
+        ..Config::default()
+    })
     .unwrap();
-    let endpoint = format!("tcp/127.0.0.1:{port}");
+    let endpoint = client.connect[0].clone();
     let dir = tempfile::tempdir().unwrap();
     let eval = ["wander", "--learn", "off", "--steps", "500"];
     let before = phase(111, &endpoint, &eval, dir.path());

@@ -7,7 +7,7 @@
 //! `cargo run --release -p operant-zenoh --example fleet [ROBOTS] [HZ] [SECONDS] [SESSIONS]`.
 
 use operant_zenoh::messages::{Cmd, Sense};
-use operant_zenoh::net::{Options, serve, zenoh_config};
+use operant_zenoh::net::{serve_loopback, zenoh_config};
 use std::collections::HashMap;
 use std::sync::{Arc, Mutex};
 use std::time::{Duration, Instant};
@@ -29,25 +29,11 @@ fn main() {
         arg(3, 10.0),
         arg(4, 4.0) as usize,
     );
-    let port = std::net::TcpListener::bind("127.0.0.1:0")
-        .unwrap()
-        .local_addr()
-        .unwrap()
-        .port();
-    let server = Options {
-        listen: vec![format!("tcp/127.0.0.1:{port}")],
-        save_every: 0.0,
-        ..Options::default()
-    };
     let config = operant_zenoh::service::Config {
         watchdog: 60.0,
         ..Default::default()
     };
-    let running = serve(&server, config).unwrap();
-    let client = Options {
-        connect: vec![format!("tcp/127.0.0.1:{port}")],
-        ..Options::default()
-    };
+    let (running, client) = serve_loopback(config).unwrap();
 
     // Send times by (robot, seq); the subscriber takes them out as commands come.
     let sent: Arc<Mutex<HashMap<(usize, u64), Instant>>> = Arc::default();

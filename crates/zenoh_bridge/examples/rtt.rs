@@ -3,7 +3,7 @@
 //! `cargo run --release -p operant-zenoh --example rtt [N]`.
 
 use operant_zenoh::messages::Sense;
-use operant_zenoh::net::{Options, serve, zenoh_config};
+use operant_zenoh::net::{serve_loopback, zenoh_config};
 use operant_zenoh::robot::Client;
 use std::time::{Duration, Instant};
 use zenoh::Wait;
@@ -18,21 +18,7 @@ fn main() {
         .nth(1)
         .and_then(|s| s.parse().ok())
         .unwrap_or(5000);
-    let port = std::net::TcpListener::bind("127.0.0.1:0")
-        .unwrap()
-        .local_addr()
-        .unwrap()
-        .port();
-    let server = Options {
-        listen: vec![format!("tcp/127.0.0.1:{port}")],
-        save_every: 0.0,
-        ..Options::default()
-    };
-    let running = serve(&server, Default::default()).unwrap();
-    let client = Options {
-        connect: vec![format!("tcp/127.0.0.1:{port}")],
-        ..Options::default()
-    };
+    let (running, client) = serve_loopback(Default::default()).unwrap();
 
     // Plain ping-pong: an echo session beside the service's, same endpoint.
     let echo = zenoh::open(zenoh_config(&client).unwrap()).wait().unwrap();

@@ -120,6 +120,28 @@ fn put_as(session: &zenoh::Session, key: &str, value: &impl serde::Serialize, f:
     }
 }
 
+/// Serve on a free loopback TCP port with no periodic saves (tests,
+/// benchmarks, demos); returns the running service and the options a client
+/// connects with.
+pub fn serve_loopback(config: Config) -> Result<(Running, Options), String> {
+    let port = std::net::TcpListener::bind("127.0.0.1:0")
+        .and_then(|l| l.local_addr())
+        .map_err(|e| e.to_string())?
+        .port();
+    let endpoint = format!("tcp/127.0.0.1:{port}");
+    let server = Options {
+        listen: vec![endpoint.clone()],
+        save_every: 0.0,
+        ..Options::default()
+    };
+    let running = serve(&server, config)?;
+    let client = Options {
+        connect: vec![endpoint],
+        ..Options::default()
+    };
+    Ok((running, client))
+}
+
 /// Open a session and serve.
 pub fn serve(o: &Options, config: Config) -> Result<Running, String> {
     let session = zenoh::open(zenoh_config(o)?)

@@ -1,31 +1,13 @@
 //! The whole loop over zenoh on loopback: a simulated Khepera learns to avoid
 //! obstacles through the service (Fig 11's bar, through the network).
 
-use operant_zenoh::net::{Options, serve};
+use operant_zenoh::net::serve_loopback;
 use operant_zenoh::robot::{Client, SimRobot};
 use operant_zenoh::service::Config;
 
-fn free_port() -> u16 {
-    std::net::TcpListener::bind("127.0.0.1:0")
-        .unwrap()
-        .local_addr()
-        .unwrap()
-        .port()
-}
-
 #[test]
 fn a_sim_robot_learns_to_avoid_obstacles_through_the_service() {
-    let port = free_port();
-    let server = Options {
-        listen: vec![format!("tcp/127.0.0.1:{port}")],
-        save_every: 0.0,
-        ..Options::default()
-    };
-    let running = serve(&server, Config::default()).unwrap();
-    let client_opts = Options {
-        connect: vec![format!("tcp/127.0.0.1:{port}")],
-        ..Options::default()
-    };
+    let (running, client_opts) = serve_loopback(Config::default()).unwrap();
     let body = operant_sim::Body::khepera().all_sensors();
     let sc = operant_sim::Scenario::builtin("khepera_cluttered").unwrap();
     let mut c = Client::open(&client_opts, "k1").unwrap();
