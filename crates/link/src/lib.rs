@@ -5,7 +5,10 @@
 //! (`explore`, `wander`, `goal X,Y`), the fail-safe stop, the learned-state
 //! file, one [`Address`] form and the thin serial and TCP [transports]. The
 //! controller runs embedded (default) or in an operant-zenoh service
-//! (`--zenoh`). Protocol codecs live in each link's crate, sans-IO.
+//! (`--zenoh`). Protocol codecs live in each link's crate, sans-IO. Also
+//! here: [`serving`] (what the link binaries' `main`s share), [`quantise`],
+//! [`testing`] (virtual-robot peers and Fig 11 through a wire) and, with
+//! zenoh, `sense_source` (range CSs from a `sense` key).
 #![forbid(unsafe_code)]
 #![warn(missing_docs)]
 
