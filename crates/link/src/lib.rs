@@ -3,7 +3,7 @@
 //! What every robot link shares: the [`Robot`] trait (read a frame, drive,
 //! stop), the [control loop](control_loop::run) with its behaviours
 //! (`explore`, `wander`, `goal X,Y`), the fail-safe stop, the learned-state
-//! file, one [`Address`] form and the thin serial and TCP [transports]. The
+//! file, one [`Address`] form and the thin serial and TCP [`transport`]s. The
 //! controller runs embedded (default) or in an operant-zenoh service
 //! (`--zenoh`). Protocol codecs live in each link's crate, sans-IO. Also
 //! here: [`serving`] (what the link binaries' `main`s share), [`quantise`],
