@@ -13,8 +13,10 @@ if ! command -v cargo >/dev/null 2>&1; then
 fi
 
 # Debian packages some tests need, installed with apt: libclang-dev for the
-# bindgen build of the `fmi` importer crate (crates/fmu_export/tests/import.rs).
-DEBS=(libclang-dev)
+# bindgen build of the `fmi` importer crate (crates/fmu_export/tests/import.rs),
+# openssl for the certificates of the TLS + access-control test
+# (tests/python/test_zenoh_secure.py, crates/zenoh_bridge/config/secure/make-certs.sh).
+DEBS=(libclang-dev openssl)
 if [ ${#DEBS[@]} -gt 0 ]; then
   missing=()
   for p in "${DEBS[@]}"; do dpkg -s "$p" >/dev/null 2>&1 || missing+=("$p"); done

@@ -65,8 +65,12 @@ impl Client {
             let left = deadline.saturating_duration_since(std::time::Instant::now());
             if left.is_zero() {
                 return Err(format!(
-                    "no command for seq {} within {:?}",
-                    self.seq, self.timeout
+                    "no command on {} for seq {} within {:?} (is the service up and \
+                     reachable, and does its access control let robot {:?} publish its sense?)",
+                    self.keys.key(&self.robot, "cmd"),
+                    self.seq,
+                    self.timeout,
+                    self.robot
                 ));
             }
             if let Ok(Some(s)) = self.cmds.recv_timeout(left) {
