@@ -1,8 +1,8 @@
 //! Capacity: ROBOTS robots at HZ frames per second each on one service
 //! process over loopback TCP, for SECONDS. Robots are spread over a few
-//! client sessions (one thread each, frames paced on a fixed schedule); one
-//! subscriber on `operant/*/cmd` matches every command to its frame by robot
-//! and `seq`. Prints frames sent, commands received, frames lost, and the
+//! client sessions (one thread each, frames paced on a fixed schedule); each
+//! robot declares its `sense` key and publisher and subscribes to its own
+//! `cmd` key, where commands are matched to frames by `seq`. Prints frames sent, commands received, frames lost, and the
 //! round trip's p50, p99 and max:
 //! `cargo run --release -p operant-zenoh --example fleet [ROBOTS] [HZ] [SECONDS] [SESSIONS]`.
 
@@ -33,37 +33,42 @@ fn main() {
         watchdog: 60.0,
         ..Default::default()
     };
-    let (running, client) = serve_loopback(config).unwrap();
+    // FLEET_CONNECT=ENDPOINT: measure a service running in another process
+    // (`operant-zenoh --listen ENDPOINT serve --watchdog 60`) instead of one
+    // in this process.
+    let (running, client) = match std::env::var("FLEET_CONNECT") {
+        Ok(e) => (
+            None,
+            operant_zenoh::net::Options {
+                connect: vec![e],
+                ..Default::default()
+            },
+        ),
+        Err(_) => {
+            let (r, c) = serve_loopback(config).unwrap();
+            (Some(r), c)
+        }
+    };
 
     // Send times by (robot, seq); the subscriber takes them out as commands come.
     let sent: Arc<Mutex<HashMap<(usize, u64), Instant>>> = Arc::default();
     let rtts: Arc<Mutex<Vec<f64>>> = Arc::default();
     let joined: Arc<std::sync::atomic::AtomicUsize> = Arc::default();
-    let listener = zenoh::open(zenoh_config(&client).unwrap()).wait().unwrap();
-    let sub = {
+    // Each robot hears its own `cmd` key, as a robot on zenoh would; the
+    // callback matches a command to its frame by robot and `seq`.
+    let on_cmd = {
         let (sent, rtts, joined) = (Arc::clone(&sent), Arc::clone(&rtts), Arc::clone(&joined));
-        listener
-            .declare_subscriber("operant/*/cmd")
-            .callback(move |s| {
-                let now = Instant::now();
-                let robot: usize = s
-                    .key_expr()
-                    .as_str()
-                    .split('/')
-                    .nth(1)
-                    .and_then(|r| r[1..].parse().ok())
-                    .unwrap_or(usize::MAX);
-                let Ok(c) = serde_json::from_slice::<Cmd>(&s.payload().to_bytes()) else {
-                    return;
-                };
-                if c.seq == 0 {
-                    joined.fetch_add(1, std::sync::atomic::Ordering::Relaxed);
-                } else if let Some(t) = sent.lock().unwrap().remove(&(robot, c.seq)) {
-                    rtts.lock().unwrap().push((now - t).as_secs_f64());
-                }
-            })
-            .wait()
-            .unwrap()
+        Arc::new(move |robot: usize, s: zenoh::sample::Sample| {
+            let now = Instant::now();
+            let Ok(c) = serde_json::from_slice::<Cmd>(&s.payload().to_bytes()) else {
+                return;
+            };
+            if c.seq == 0 {
+                joined.fetch_add(1, std::sync::atomic::Ordering::Relaxed);
+            } else if let Some(t) = sent.lock().unwrap().remove(&(robot, c.seq)) {
+                rtts.lock().unwrap().push((now - t).as_secs_f64());
+            }
+        })
     };
     std::thread::sleep(Duration::from_millis(500));
     // Warm-up, not measured: every robot joins with one frame (seq 0), and the
@@ -76,11 +81,12 @@ fn main() {
     let per = robots.div_ceil(sessions);
     let threads: Vec<_> = (0..sessions)
         .map(|k| {
-            let (client, sent, barrier, go) = (
+            let (client, sent, barrier, go, on_cmd) = (
                 client.clone(),
                 Arc::clone(&sent),
                 Arc::clone(&barrier),
                 Arc::clone(&go),
+                Arc::clone(&on_cmd),
             );
             std::thread::spawn(move || {
                 let s = zenoh::open(zenoh_config(&client).unwrap()).wait().unwrap();
@@ -89,9 +95,25 @@ fn main() {
                 let pubs: Vec<_> = ids
                     .iter()
                     .map(|r| {
-                        s.declare_publisher(format!("operant/r{r}/sense"))
+                        // A declared key expression travels as a number and
+                        // lets the service's router cache the route.
+                        let ke = s
+                            .declare_keyexpr(format!("operant/r{r}/sense"))
+                            .wait()
+                            .unwrap();
+                        s.declare_publisher(ke)
                             .encoding(Encoding::APPLICATION_JSON)
                             .congestion_control(CongestionControl::Block)
+                            .wait()
+                            .unwrap()
+                    })
+                    .collect();
+                let subs: Vec<_> = ids
+                    .iter()
+                    .map(|&r| {
+                        let on_cmd = Arc::clone(&on_cmd);
+                        s.declare_subscriber(format!("operant/r{r}/cmd"))
+                            .callback(move |sample| on_cmd(r, sample))
                             .wait()
                             .unwrap()
                     })
@@ -114,20 +136,28 @@ fn main() {
                 barrier.wait();
                 let start = *go.wait();
                 let mut late = Duration::ZERO;
+                // Robot r sends at phase r / ROBOTS of each period (robots'
+                // clocks are not in step); BURST=1 sends each session's
+                // robots back to back at the start of the period instead.
+                let burst = std::env::var("BURST").is_ok_and(|v| v == "1");
                 for tick in 0..ticks {
-                    let due = start + period * tick as u32;
-                    if let Some(wait) = due.checked_duration_since(Instant::now()) {
-                        std::thread::sleep(wait);
-                    } else {
-                        late = late.max(Instant::now() - due);
-                    }
                     for (r, publisher) in ids.iter().zip(&pubs) {
+                        let phase = if burst {
+                            0.0
+                        } else {
+                            *r as f64 / robots as f64
+                        };
+                        let due = start + period.mul_f64(tick as f64 + phase);
+                        match due.checked_duration_since(Instant::now()) {
+                            Some(wait) => std::thread::sleep(wait),
+                            None => late = late.max(Instant::now() - due),
+                        }
                         let bytes = serde_json::to_vec(&frame(tick + 1)).unwrap();
                         sent.lock().unwrap().insert((*r, tick + 1), Instant::now());
                         publisher.put(bytes).wait().unwrap();
                     }
                 }
-                late
+                (late, subs, s)
             })
         })
         .collect();
@@ -140,13 +170,10 @@ fn main() {
     }
     let warm = t.elapsed();
     let _ = go.set(Instant::now() + Duration::from_millis(200));
-    let late = threads
-        .into_iter()
-        .map(|t| t.join().unwrap())
-        .max()
-        .unwrap_or_default();
+    let ends: Vec<_> = threads.into_iter().map(|t| t.join().unwrap()).collect();
+    let late = ends.iter().map(|e| e.0).max().unwrap_or_default();
     std::thread::sleep(Duration::from_secs(2)); // the last commands
-    drop(sub);
+    drop(ends);
     let frames = robots as u64 * ticks;
     let mut r = rtts.lock().unwrap().clone();
     r.sort_by(f64::total_cmp);
@@ -163,13 +190,16 @@ fn main() {
         warm.as_secs_f64()
     );
     println!(
-        "robots {robots} at {hz} Hz for {seconds} s over {sessions} sessions: {frames} frames, {} commands, {} lost; round trip p50 {:.2} ms, p99 {:.2} ms, max {:.2} ms; senders at most {:.1} ms late",
+        "robots {robots} at {hz} Hz for {seconds} s over {sessions} sessions: {frames} frames, {} commands, {} lost; round trip p50 {:.2} ms, p90 {:.2} ms, p99 {:.2} ms, max {:.2} ms; senders at most {:.1} ms late",
         r.len(),
         frames - r.len() as u64,
         q(0.5),
+        q(0.9),
         q(0.99),
         q(1.0),
         late.as_secs_f64() * 1e3
     );
-    running.stop().unwrap();
+    if let Some(r) = running {
+        r.stop().unwrap();
+    }
 }

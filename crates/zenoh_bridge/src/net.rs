@@ -5,8 +5,8 @@
 
 use crate::keys::Keys;
 use crate::messages::Cmd;
-use crate::service::{Answer, Config, Format, Service};
-use std::collections::BTreeMap;
+use crate::service::{Answer, Config, Format, Service, save_snapshots};
+use std::collections::HashMap;
 use std::path::PathBuf;
 use std::sync::atomic::{AtomicBool, Ordering};
 use std::sync::{Arc, Mutex};
@@ -75,6 +75,8 @@ pub struct Running {
     /// The service's state, shared with the workers.
     pub service: Arc<Mutex<Service>>,
     session: zenoh::Session,
+    _sense: zenoh::pubsub::Subscriber<()>,
+    _alive: zenoh::liveliness::LivelinessToken,
 }
 
 fn put(session: &zenoh::Session, key: &str, value: &impl serde::Serialize) {
@@ -89,24 +91,85 @@ pub fn encoding(f: Format) -> Encoding {
     }
 }
 
-/// A declared publisher per robot's command key: zenoh resolves a declared
-/// publisher's route once, where a plain `put` matches the key against every
-/// resource on each call (the cost that grows with the fleet).
-fn cmd_publisher<'a>(
-    session: &zenoh::Session,
-    publishers: &'a mut std::collections::HashMap<String, zenoh::pubsub::Publisher<'static>>,
-    key: String,
-) -> Option<&'a zenoh::pubsub::Publisher<'static>> {
-    if !publishers.contains_key(&key) {
-        let p = session
-            .declare_publisher(key.clone())
-            .congestion_control(CongestionControl::Block)
-            .express(true)
-            .wait()
-            .ok()?;
-        publishers.insert(key.clone(), p);
+/// What the service declares for a robot once it exists: its liveliness
+/// token, its `sense` key expression and publishers on `cmd` and `status`.
+/// Declared key expressions give the robot's keys resources in this session's
+/// routing tables, whose routes zenoh caches; without them each sample's key
+/// is matched against every resource, a cost that grows with the fleet.
+struct RobotKeys {
+    _alive: zenoh::liveliness::LivelinessToken,
+    _sense: KeyExpr<'static>,
+    cmd: zenoh::pubsub::Publisher<'static>,
+    status: zenoh::pubsub::Publisher<'static>,
+}
+
+impl RobotKeys {
+    fn declare(s: &zenoh::Session, k: &Keys, robot: &str) -> zenoh::Result<Self> {
+        let cmd = s.declare_keyexpr(k.key(robot, "cmd")).wait()?;
+        let status = s.declare_keyexpr(k.key(robot, "status")).wait()?;
+        Ok(Self {
+            _alive: s.liveliness().declare_token(k.key(robot, "alive")).wait()?,
+            _sense: s.declare_keyexpr(k.key(robot, "sense")).wait()?,
+            cmd: s
+                .declare_publisher(cmd)
+                .congestion_control(CongestionControl::Block)
+                .express(true)
+                .wait()?,
+            status: s
+                .declare_publisher(status)
+                .encoding(Encoding::APPLICATION_JSON)
+                .congestion_control(CongestionControl::Block)
+                .wait()?,
+        })
     }
-    publishers.get(&key)
+}
+
+/// One sense sample: the service's answer goes out on the robot's `cmd` (or
+/// `error`) key, in the format the robot spoke.
+fn on_sense(
+    s: &zenoh::Session,
+    k: &Keys,
+    svc: &Mutex<Service>,
+    links: &Mutex<HashMap<String, Arc<RobotKeys>>>,
+    sample: &zenoh::sample::Sample,
+    now: f64,
+) {
+    let Some(robot) = k.robot_of(sample.key_expr().as_str(), "sense") else {
+        return;
+    };
+    let bytes = sample.payload().to_bytes();
+    // A robot that speaks CBOR is answered in CBOR; JSON otherwise.
+    let format = if *sample.encoding() == Encoding::APPLICATION_CBOR {
+        Format::Cbor
+    } else {
+        Format::Json
+    };
+    let Ok((answer, known)) = svc.lock().map(|mut g| {
+        let a = g.on_sense_as(robot, &bytes, format, now);
+        (a, g.robots.contains_key(robot))
+    }) else {
+        return;
+    };
+    let Ok(mut links) = links.lock() else { return };
+    if known && !links.contains_key(robot) {
+        match RobotKeys::declare(s, k, robot) {
+            Ok(r) => {
+                links.insert(robot.to_string(), Arc::new(r));
+            }
+            Err(e) => eprintln!("operant-zenoh: declaring {robot}'s keys: {e}"),
+        }
+    }
+    match answer {
+        Answer::Cmd(c) => {
+            if let Ok(bytes) = format.encode(&c) {
+                match links.get(robot) {
+                    Some(r) => drop(r.cmd.put(bytes).encoding(encoding(format)).wait()),
+                    None => put_as(s, &k.key(robot, "cmd"), &c, format),
+                }
+            }
+        }
+        Answer::Error(e) => put_as(s, &k.key(robot, "error"), &e, format),
+    }
 }
 
 fn put_as(session: &zenoh::Session, key: &str, value: &impl serde::Serialize, f: Format) {
@@ -158,61 +221,27 @@ pub fn serve(o: &Options, config: Config) -> Result<Running, String> {
         .wait()
         .map_err(|e| e.to_string())?;
 
-    // Frames in, commands out.
-    let sub = session
-        .declare_subscriber(keys.all("sense"))
-        .wait()
-        .map_err(|e| e.to_string())?;
-    {
-        let (s, k, svc, stop) = (session.clone(), keys.clone(), service.clone(), stop.clone());
-        threads.push(std::thread::spawn(move || {
-            let mut tokens = BTreeMap::new();
-            let mut publishers = std::collections::HashMap::new();
-            let _keep = service_token;
-            while !stop.load(Ordering::Relaxed) {
-                let Ok(Some(sample)) = sub.recv_timeout(Duration::from_millis(50)) else {
-                    continue;
-                };
-                let key = sample.key_expr().as_str().to_string();
-                let Some(robot) = k.robot_of(&key, "sense") else {
-                    continue;
-                };
-                let bytes = sample.payload().to_bytes();
-                // A robot that speaks CBOR is answered in CBOR; JSON otherwise.
-                let format = if *sample.encoding() == Encoding::APPLICATION_CBOR {
-                    Format::Cbor
-                } else {
-                    Format::Json
-                };
-                let now = t0.elapsed().as_secs_f64();
-                let answer = svc
-                    .lock()
-                    .map(|mut g| g.on_sense_as(robot, &bytes, format, now));
-                match answer {
-                    Ok(Answer::Cmd(c)) => {
-                        if let (Ok(bytes), Some(p)) = (
-                            format.encode(&c),
-                            cmd_publisher(&s, &mut publishers, k.key(robot, "cmd")),
-                        ) {
-                            let _ = p.put(bytes).encoding(encoding(format)).wait();
-                        }
-                    }
-                    Ok(Answer::Error(e)) => put_as(&s, &k.key(robot, "error"), &e, format),
-                    Err(_) => continue,
+    // Frames in, commands out: handled in zenoh's receive task (a callback),
+    // so a frame costs no hand-over to another thread and no wake-up.
+    let links: Arc<Mutex<HashMap<String, Arc<RobotKeys>>>> = Arc::default();
+    let sense_subscriber = {
+        let (s, k, svc, stop, links) = (
+            session.clone(),
+            keys.clone(),
+            service.clone(),
+            stop.clone(),
+            links.clone(),
+        );
+        session
+            .declare_subscriber(keys.all("sense"))
+            .callback(move |sample| {
+                if !stop.load(Ordering::Relaxed) {
+                    on_sense(&s, &k, &svc, &links, &sample, t0.elapsed().as_secs_f64());
                 }
-                let known = svc
-                    .lock()
-                    .map(|g| g.robots.contains_key(robot))
-                    .unwrap_or(false);
-                if known
-                    && !tokens.contains_key(robot)
-                    && let Ok(t) = s.liveliness().declare_token(k.key(robot, "alive")).wait()
-                {
-                    tokens.insert(robot.to_string(), t);
-                }
-            }
-        }));
-    }
+            })
+            .wait()
+            .map_err(|e| e.to_string())?
+    };
 
     // Queryables: state, params, control.
     for leaf in ["state", "params", "control"] {
@@ -282,34 +311,65 @@ pub fn serve(o: &Options, config: Config) -> Result<Running, String> {
 
     // Watchdog, status and saves.
     {
-        let (s, k, svc, stop, every) = (
+        let (s, k, svc, stop, every, links) = (
             session.clone(),
             keys.clone(),
             service.clone(),
             stop.clone(),
             o.save_every,
+            links.clone(),
         );
         threads.push(std::thread::spawn(move || {
-            let (mut last_status, mut last_save) = (0.0, 0.0);
+            // Each robot's status goes out once a second, spread over the
+            // second's ticks (robot i in tick i mod TICKS) so that a large
+            // fleet's statuses never come as one burst between frames.
+            const TICK: f64 = 0.02;
+            const TICKS: usize = 50;
+            let mut last_save = 0.0;
+            let mut tick = 0usize;
             while !stop.load(Ordering::Relaxed) {
-                std::thread::sleep(Duration::from_millis(20));
+                std::thread::sleep(Duration::from_secs_f64(TICK));
                 let now = t0.elapsed().as_secs_f64();
-                let Ok(mut g) = svc.lock() else { continue };
-                for (id, c) in g.watchdog(now) {
-                    put_as(&s, &k.key(&id, "cmd"), &c, g.format_of(&id));
+                tick = (tick + 1) % TICKS;
+                // Under the lock only copies are made; the puts and the
+                // files follow after it is released.
+                let save_due = every > 0.0 && now - last_save >= every;
+                let (stops, statuses, snapshots) = {
+                    let Ok(mut g) = svc.lock() else { continue };
+                    let stops: Vec<_> = g
+                        .watchdog(now)
+                        .into_iter()
+                        .map(|(id, c)| {
+                            let f = g.format_of(&id);
+                            (id, c, f)
+                        })
+                        .collect();
+                    let statuses: Vec<_> = g
+                        .robots
+                        .keys()
+                        .enumerate()
+                        .filter(|(i, _)| i % TICKS == tick)
+                        .filter_map(|(_, id)| g.status(id, now))
+                        .collect();
+                    (
+                        stops,
+                        statuses,
+                        if save_due { g.snapshots() } else { Vec::new() },
+                    )
+                };
+                for (id, c, f) in stops {
+                    put_as(&s, &k.key(&id, "cmd"), &c, f);
                 }
-                if now - last_status >= 1.0 {
-                    last_status = now;
-                    let ids: Vec<String> = g.robots.keys().cloned().collect();
-                    for id in ids {
-                        if let Some(st) = g.status(&id, now) {
-                            put(&s, &k.key(&id, "status"), &st);
-                        }
+                for st in statuses {
+                    let publisher = links.lock().ok().and_then(|l| l.get(&st.robot).cloned());
+                    match (publisher, serde_json::to_vec(&st)) {
+                        (Some(r), Ok(bytes)) => drop(r.status.put(bytes).wait()),
+                        _ => put(&s, &k.key(&st.robot, "status"), &st),
                     }
                 }
-                if every > 0.0 && now - last_save >= every {
+                if save_due {
                     last_save = now;
-                    if let Err(e) = g.save_all() {
+                    if let Err(e) = save_snapshots(&snapshots) {
                         eprintln!("operant-zenoh: saving states: {e}");
                     }
                 }
@@ -321,6 +381,8 @@ pub fn serve(o: &Options, config: Config) -> Result<Running, String> {
         threads,
         service,
         session,
+        _sense: sense_subscriber,
+        _alive: service_token,
     })
 }
 

@@ -19,6 +19,11 @@ use zenoh::sample::Sample;
 pub struct Client {
     session: zenoh::Session,
     keys: Keys,
+    /// The robot's `sense` publisher, on a declared key expression (sent as
+    /// a number). A declared publisher only sends once it has heard of a
+    /// subscriber: an access-control set-up must let the service's
+    /// `sense` subscriber declaration reach the robot (config/secure).
+    sense: zenoh::pubsub::Publisher<'static>,
     /// The robot id.
     pub robot: String,
     cmds: zenoh::pubsub::Subscriber<FifoChannelHandler<Sample>>,
@@ -38,9 +43,21 @@ impl Client {
             .declare_subscriber(keys.key(robot, "cmd"))
             .wait()
             .map_err(|e| e.to_string())?;
+        let sense_key = session
+            .declare_keyexpr(keys.key(robot, "sense"))
+            .wait()
+            .map_err(|e| e.to_string())?;
+        let sense = session
+            .declare_publisher(sense_key)
+            .encoding(Encoding::APPLICATION_JSON)
+            .congestion_control(CongestionControl::Block)
+            .express(true)
+            .wait()
+            .map_err(|e| e.to_string())?;
         Ok(Self {
             session,
             keys,
+            sense,
             robot: robot.into(),
             cmds,
             seq: 0,
@@ -53,13 +70,7 @@ impl Client {
         self.seq += 1;
         sense.seq = self.seq;
         let bytes = serde_json::to_vec(&sense).map_err(|e| e.to_string())?;
-        self.session
-            .put(self.keys.key(&self.robot, "sense"), bytes)
-            .encoding(Encoding::APPLICATION_JSON)
-            .congestion_control(CongestionControl::Block)
-            .express(true)
-            .wait()
-            .map_err(|e| e.to_string())?;
+        self.sense.put(bytes).wait().map_err(|e| e.to_string())?;
         let deadline = std::time::Instant::now() + self.timeout;
         loop {
             let left = deadline.saturating_duration_since(std::time::Instant::now());

@@ -296,15 +296,26 @@ impl Service {
 
     /// Save every robot's state (when a state directory is set).
     pub fn save_all(&self) -> Result<usize, String> {
-        let mut n = 0;
-        for (id, r) in &self.robots {
-            if let Some(f) = self.state_file(id) {
-                save(&f, &r.ctl.snapshot())?;
-                n += 1;
-            }
-        }
-        Ok(n)
+        save_snapshots(&self.snapshots())
     }
+
+    /// Every robot's state file and state, copied: a caller holding the
+    /// service behind a lock writes them after releasing it, so the files'
+    /// fsyncs never hold up the frames.
+    pub fn snapshots(&self) -> Vec<(PathBuf, operant_core::Snapshot)> {
+        self.robots
+            .iter()
+            .filter_map(|(id, r)| Some((self.state_file(id)?, r.ctl.snapshot())))
+            .collect()
+    }
+}
+
+/// Write `snapshots` (from `Service::snapshots`), each atomically.
+pub fn save_snapshots(snapshots: &[(PathBuf, operant_core::Snapshot)]) -> Result<usize, String> {
+    for (f, snap) in snapshots {
+        save(f, snap)?;
+    }
+    Ok(snapshots.len())
 }
 
 pub use operant_store::{load, save};
