@@ -61,6 +61,10 @@ pub struct Controller {
     /// G, argmax of the cached gx.
     g: usize,
     xm: Vec<f64>,
+    /// Eq 10 for every node, computed once (a table, not a division per step).
+    omega: Vec<f64>,
+    /// Eq 6's constant (`MapGeometry::eq6_scale`).
+    eq6_scale: f64,
     target: Vec<f64>,
     target2: Vec<f64>,
 }
@@ -137,6 +141,8 @@ impl Controller {
             gx_key: None,
             g: 0,
             xm: vec![0.0; n],
+            omega: (0..n).map(|j| geometry.eq10_angular_velocity(j)).collect(),
+            eq6_scale: geometry.eq6_scale(),
             target: vec![0.0; n],
             target2: vec![0.0; n],
         }
@@ -232,7 +238,10 @@ impl Controller {
                     got: v.len(),
                 });
             }
-            if let Some((index, &value)) = v.iter().enumerate().find(|(_, r)| !r.is_finite()) {
+            // A branch-free scan first (it vectorises); the index only when needed.
+            if v.iter().fold(false, |bad, r| bad | !r.is_finite())
+                && let Some((index, &value)) = v.iter().enumerate().find(|(_, r)| !r.is_finite())
+            {
                 return Err(Error::NonFinite {
                     field,
                     index,
@@ -273,6 +282,17 @@ impl Controller {
     fn cycle(&mut self, frame: &SensorFrame, target_angle: f64) -> Result<MotorCommand, Error> {
         self.check_frame(frame)?;
         let p = &self.params;
+        // Eqs 6 and 8 first: the desired Gaussian depends on the target alone,
+        // so its chain of multiplications overlaps the sensory work below
+        // (cached while n_d is unchanged).
+        let n_d = self
+            .geometry
+            .eq6_node_scaled(p.target_gain * target_angle, self.eq6_scale);
+        if self.gx_key != Some(n_d.to_bits()) {
+            self.g = self.kernel.map(n_d, &mut self.gx);
+            self.gx_key = Some(n_d.to_bits());
+        }
+        let g = self.g;
         let np = self.layout.proximity.len();
         let st = &mut self.state;
 
@@ -280,23 +300,37 @@ impl Controller {
         normalise(&frame.proximity, &self.affine[..np], &mut self.input[..np]);
         normalise(&frame.light, &self.affine[np..], &mut self.input[np..]);
         eq::eq1_stm(&self.input[..np], p.a, &mut self.x[..np]);
-        eq::eq1_stm(&self.input[np..], p.a, &mut self.x[np..]);
+        let brightness = eq::eq1_stm(&self.input[np..], p.a, &mut self.x[np..]);
 
         // The STM trace of x1 (d = 0: eq 1 exactly). `xl` is what learning
         // sees; `x` is what the drives and the map act on.
         let d = p.stm_trace;
         let trace = st.trace.as_mut_slice();
         if d > 0.0 {
-            if !(p.trace_freeze_on_collision && frame.collision) {
-                let n = trace.len().min(self.x.len());
-                let (trace, x) = (&mut trace[..n], &self.x[..n]);
-                for i in 0..n {
-                    trace[i] = d * trace[i] + (1.0 - d) * x[i];
+            // One pass: the trace, and its copies where it is read.
+            let all = p.trace_role == TraceRole::All;
+            let frozen = p.trace_freeze_on_collision && frame.collision;
+            let n = trace.len().min(self.x.len()).min(self.xl.len());
+            let (trace, x, xl) = (&mut trace[..n], &mut self.x[..n], &mut self.xl[..n]);
+            match (frozen, all) {
+                (false, true) => {
+                    for i in 0..n {
+                        let t = d * trace[i] + (1.0 - d) * x[i];
+                        (trace[i], xl[i], x[i]) = (t, t, t);
+                    }
                 }
-            }
-            self.xl.copy_from_slice(trace);
-            if p.trace_role == TraceRole::All {
-                self.x.copy_from_slice(trace);
+                (false, false) => {
+                    for i in 0..n {
+                        let t = d * trace[i] + (1.0 - d) * x[i];
+                        (trace[i], xl[i]) = (t, t);
+                    }
+                }
+                (true, all) => {
+                    xl.copy_from_slice(trace);
+                    if all {
+                        x.copy_from_slice(trace);
+                    }
+                }
             }
         } else {
             trace.copy_from_slice(&self.x);
@@ -306,7 +340,6 @@ impl Controller {
         // The two UCSs: a collision (onset), a rise in light.
         let collision_ucs = frame.collision && !(p.ucs_onset_only && st.last_collision);
         let light = &self.input[np..];
-        let brightness: f64 = light.iter().sum();
         let reward = !light.is_empty()
             && st
                 .last_brightness
@@ -341,15 +374,6 @@ impl Controller {
             None
         };
 
-        // Eqs 6 and 8: the desired Gaussian (cached while n_d is unchanged).
-        let n_d = self.geometry.eq6_node(p.target_gain * target_angle);
-        if self.gx_key != Some(n_d.to_bits()) {
-            self.kernel.map(n_d, &mut self.gx);
-            self.gx_key = Some(n_d.to_bits());
-            self.g = eq::argmax(&self.gx);
-        }
-        let g = self.g;
-
         // Eqs 3 and 9: the winner's polyvalent cells add their learned Gaussian.
         let zm = match winner_drive {
             Some(Drive::Fear) => Some(&mut st.zm_fear),
@@ -364,7 +388,7 @@ impl Controller {
         }
         // Eq 10: the winning node's angular velocity.
         let j = eq::argmax(&self.xm);
-        let omega = self.geometry.eq10_angular_velocity(j);
+        let omega = self.omega[j];
 
         // Learning: eq 5 for each drive, eq 7 or 11 for the winner's population.
         let mut map_learned = false;

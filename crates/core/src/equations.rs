@@ -10,8 +10,17 @@
 /// Eq 1 in Grossberg's shunting form, x_i = I_i / (A + sum_j I_j); A = 0 is eq 1.
 /// An all-zero input gives x = 0 (eq 1 itself is 0/0 there).
 #[inline]
-pub fn eq1_stm(inputs: &[f64], a: f64, x: &mut [f64]) {
-    let denom = a + inputs.iter().sum::<f64>();
+pub fn eq1_stm(inputs: &[f64], a: f64, x: &mut [f64]) -> f64 {
+    let total = inputs.iter().sum::<f64>();
+    eq1_stm_with_total(inputs, total, a, x);
+    total
+}
+
+/// Eq 1 with sum_j I_j already known (`eq1_stm` returns it: the light CSs'
+/// total is also the brightness the reward compares).
+#[inline]
+fn eq1_stm_with_total(inputs: &[f64], total: f64, a: f64, x: &mut [f64]) {
+    let denom = a + total;
     if denom > 0.0 {
         let inv = 1.0 / denom;
         let n = x.len().min(inputs.len());
@@ -88,6 +97,18 @@ impl MapGeometry {
     /// clamped to the map. Finite for every alpha, infinities included.
     #[inline]
     pub fn eq6_node(&self, alpha: f64) -> f64 {
+        self.eq6_node_scaled(alpha, self.eq6_scale())
+    }
+
+    /// N(a_w + 0.5 w_m) / w_m of eq 6: a constant of the map, for callers that
+    /// keep it (`eq6_node_scaled`) rather than divide on every step.
+    pub fn eq6_scale(&self) -> f64 {
+        self.c() / self.w_m
+    }
+
+    /// Eq 6 with `scale` = `eq6_scale()`.
+    #[inline]
+    pub fn eq6_node_scaled(&self, alpha: f64, scale: f64) -> f64 {
         if alpha.is_nan() {
             return self.centre();
         }
@@ -97,7 +118,7 @@ impl MapGeometry {
         } else {
             alpha / (1.0 + alpha.abs())
         };
-        let n = self.centre() + self.c() * r / self.w_m;
+        let n = self.centre() + scale * r;
         n.clamp(0.0, self.nodes as f64 - 1.0)
     }
 
@@ -120,9 +141,27 @@ pub fn eq8_gaussian(j: usize, n_d: f64, sigma: f64) -> f64 {
 /// then takes two exponentials instead of N.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct GaussianKernel {
-    s2: f64,
+    /// 1 / sigma^2: the exponents are products, not divisions.
+    inv_s2: f64,
     k: f64,
     q: f64,
+}
+
+/// exp(x) for |x| <= 2^-8 by its Taylor polynomial of degree 5 (the first
+/// term left out, x^6/720, is below 5e-18: within an ulp of libm's exp), so
+/// that a step with a new target angle needs no libm call (BENCHMARKS.md).
+#[inline]
+fn exp_small(x: f64) -> f64 {
+    const SMALL: f64 = 1.0 / 256.0;
+    if x.abs() > SMALL {
+        return x.exp();
+    }
+    let p = 1.0 / 120.0;
+    let p = p * x + 1.0 / 24.0;
+    let p = p * x + 1.0 / 6.0;
+    let p = p * x + 0.5;
+    let p = p * x + 1.0;
+    p * x + 1.0
 }
 
 impl GaussianKernel {
@@ -130,27 +169,45 @@ impl GaussianKernel {
     pub fn new(sigma: f64) -> Self {
         let s2 = sigma * sigma;
         Self {
-            s2,
+            inv_s2: 1.0 / s2,
             k: (-1.0 / s2).exp(),
             q: (-2.0 / s2).exp(),
         }
     }
 
-    /// Eq 8 over the whole map. Outward from the node c nearest n_d, each value
+    /// G: the node where the Gaussian centred on n_d peaks, the nearest node
+    /// (the lower one when n_d lies exactly half-way, as `argmax` takes the
+    /// first of equal values). n_d is clamped to the map.
+    #[inline]
+    pub fn peak(n_d: f64, nodes: usize) -> usize {
+        let top = nodes.saturating_sub(1);
+        let n_d = n_d.clamp(0.0, top as f64);
+        // n_d >= 0, so the cast truncates toward the floor (no libm round).
+        let c = ((n_d + 0.5) as usize).min(top);
+        if c > 0 && c as f64 - n_d == 0.5 {
+            c - 1
+        } else {
+            c
+        }
+    }
+
+    /// Eq 8 over the whole map; returns G (`peak`). Outward from G each value
     /// is the last times a ratio that itself shrinks by exp(-2 / sigma^2) per
-    /// node; with delta = c - n_d the first ratios are exp(-1/sigma^2) times
+    /// node; with delta = G - n_d the first ratios are exp(-1/sigma^2) times
     /// exp(-+2 delta / sigma^2). Agrees with `eq8_gaussian` to a few ulp.
-    pub fn map(&self, n_d: f64, gx: &mut [f64]) {
+    pub fn map(&self, n_d: f64, gx: &mut [f64]) -> usize {
         let n = gx.len();
         if n == 0 {
-            return;
+            return 0;
         }
-        let c0 = (n_d.round().max(0.0) as usize).min(n - 1);
+        let c0 = Self::peak(n_d, n);
         let delta = c0 as f64 - n_d;
-        let e = (2.0 * delta / self.s2).exp();
-        let peak = (-(delta * delta) / self.s2).exp();
+        let e = exp_small(2.0 * delta * self.inv_s2);
+        // 1/e as its own exponential: independent of e, so no division waits on it.
+        let e_inv = exp_small(-2.0 * delta * self.inv_s2);
+        let peak = exp_small(-(delta * delta) * self.inv_s2);
         gx[c0] = peak;
-        let (mut g, mut ratio) = (peak, self.k / e);
+        let (mut g, mut ratio) = (peak, self.k * e_inv);
         for v in gx.iter_mut().skip(c0 + 1) {
             g *= ratio;
             ratio *= self.q;
@@ -162,6 +219,7 @@ impl GaussianKernel {
             ratio *= self.q;
             *v = g;
         }
+        c0
     }
 }
 
@@ -169,11 +227,14 @@ impl GaussianKernel {
 /// of eq 10 on xm.
 #[inline]
 pub fn argmax(v: &[f64]) -> usize {
-    let mut best = 0;
+    let Some(&first) = v.first() else { return 0 };
+    // Selects, not jumps: which node wins changes from step to step, and a
+    // mispredicted branch per node costs more than the comparison.
+    let (mut best, mut top) = (0, first);
     for (j, &x) in v.iter().enumerate().skip(1) {
-        if x > v[best] {
-            best = j;
-        }
+        let better = x > top;
+        best = if better { j } else { best };
+        top = if better { x } else { top };
     }
     best
 }
@@ -193,17 +254,29 @@ pub fn credit_profile(gx: &[f64], g: usize, out: &mut [f64]) {
 pub fn eq9_map(gx: &[f64], x2: &[f64], zm: &[f64], xm: &mut [f64]) {
     let n = gx.len();
     let xm = &mut xm[..n];
-    xm.copy_from_slice(gx);
     let cs = x2.len().min(zm.len() / n.max(1));
     // Four CSs per pass over the map: a quarter of the loads and stores of xm.
+    // The first pass starts from gx (xm = gx + ..., the same sums as copying
+    // gx first), which saves a copy.
     let quads = cs / 4;
-    for q in 0..quads {
+    let quad = |q: usize| {
         let i = 4 * q;
-        let x = &x2[i..i + 4];
         let block = &zm[i * n..(i + 4) * n];
         let (a, rest) = block.split_at(n);
         let (b, rest) = rest.split_at(n);
         let (c, d) = rest.split_at(n);
+        (&x2[i..i + 4], a, b, c, d)
+    };
+    if quads == 0 {
+        xm.copy_from_slice(gx);
+    } else {
+        let (x, a, b, c, d) = quad(0);
+        for j in 0..n {
+            xm[j] = gx[j] + ((x[0] * a[j] + x[1] * b[j]) + (x[2] * c[j] + x[3] * d[j]));
+        }
+    }
+    for q in 1..quads {
+        let (x, a, b, c, d) = quad(q);
         for j in 0..n {
             xm[j] += (x[0] * a[j] + x[1] * b[j]) + (x[2] * c[j] + x[3] * d[j]);
         }

@@ -99,6 +99,34 @@ fn eq8_gaussian_value_and_whole_map() {
 }
 
 #[test]
+fn eq8_kernel_agrees_with_libm_to_a_few_ulp_at_the_default_sigma() {
+    // sigma = 20: the kernel's exponentials take the polynomial path.
+    let mut gx = [0.0; 11];
+    for k in 0..=200 {
+        let n_d = k as f64 * 0.05;
+        let g = GaussianKernel::new(20.0).map(n_d, &mut gx);
+        assert_eq!(g, argmax(&gx), "n_d {n_d}");
+        for (j, v) in gx.iter().enumerate() {
+            let exact = eq8_gaussian(j, n_d, 20.0);
+            assert!(
+                (v - exact).abs() <= 8.0 * f64::EPSILON * exact,
+                "n_d {n_d}, node {j}: {v} vs {exact}"
+            );
+        }
+    }
+}
+
+#[test]
+fn eq8_peak_g_is_the_nearest_node_and_the_lower_one_half_way() {
+    assert_eq!(GaussianKernel::peak(3.49, 7), 3);
+    assert_eq!(GaussianKernel::peak(3.51, 7), 4);
+    assert_eq!(GaussianKernel::peak(3.5, 7), 3); // argmax takes the first of equals
+    assert_eq!(GaussianKernel::peak(-2.0, 7), 0);
+    assert_eq!(GaussianKernel::peak(9.0, 7), 6);
+    assert_eq!(GaussianKernel::peak(0.5, 1), 0);
+}
+
+#[test]
 fn eq7_inhibitory_learning_moves_toward_minus_target() {
     // zm = -0.1, x2 = 0.5, gx = 0.8 one node from G: target 0.8 / 2 = 0.4.
     let mut target = [0.0; 2];

@@ -123,10 +123,13 @@ proptest! {
     #[test]
     fn eq8_whole_map_matches_the_definition(n_d in 0.0..100.0f64, sigma in 0.3..30.0f64) {
         let mut gx = vec![0.0; 101];
-        GaussianKernel::new(sigma).map(n_d, &mut gx);
-        for (j, g) in gx.iter().enumerate() {
-            prop_assert!((g - eq8_gaussian(j, n_d, sigma)).abs() < 1e-12);
+        let g = GaussianKernel::new(sigma).map(n_d, &mut gx);
+        for (j, v) in gx.iter().enumerate() {
+            prop_assert!((v - eq8_gaussian(j, n_d, sigma)).abs() < 1e-12);
         }
+        // G, the returned peak, is the exact Gaussian's largest value.
+        let exact: Vec<f64> = (0..101).map(|j| eq8_gaussian(j, n_d, sigma)).collect();
+        prop_assert!(exact[g] >= exact[argmax(&exact)] * (1.0 - 1e-12), "G {g} for n_d {n_d}");
     }
 
     #[test]
