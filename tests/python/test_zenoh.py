@@ -199,3 +199,35 @@ def test_cbor_frames_get_cbor_commands_declared_in_the_encoding(service_exe, tmp
     finally:
         p.send_signal(signal.SIGINT)
         p.wait(timeout=10)
+
+
+def test_through_a_zenoh_router(service_exe, tmp_path):
+    """The service and a robot that only know a router (here eclipse-zenoh's
+    own router mode, as zenohd runs it): the robot is a client of the router,
+    the service connects to it, and frames are answered through it."""
+    rport = free_port()
+    rconf = zenoh.Config()
+    rconf.insert_json5("mode", '"router"')
+    rconf.insert_json5("listen/endpoints", json.dumps([f"tcp/127.0.0.1:{rport}"]))
+    rconf.insert_json5("scouting/multicast/enabled", "false")
+    router = zenoh.open(rconf)
+    p = subprocess.Popen(
+        [str(service_exe), "--connect", f"tcp/127.0.0.1:{rport}", "serve", "--state-dir", str(tmp_path)],
+        stderr=subprocess.PIPE,
+    )
+    try:
+        conf = zenoh.Config()
+        conf.insert_json5("mode", '"client"')
+        conf.insert_json5("connect/endpoints", json.dumps([f"tcp/127.0.0.1:{rport}"]))
+        conf.insert_json5("scouting/multicast/enabled", "false")
+        s = zenoh.open(conf)
+        r = Robot(s)
+        wait_ready(r)
+        cmds = [r.send(k % 10 / 10, k % 10 == 9) for k in range(20)]
+        assert [c["seq"] for c in cmds] == [r.seq - 19 + k for k in range(20)]
+        assert r.query("state")["format"] == "operant-controller"
+        s.close()
+    finally:
+        p.send_signal(signal.SIGINT)
+        p.wait(timeout=10)
+        router.close()
