@@ -1,10 +1,12 @@
 //! Capacity: ROBOTS robots at HZ frames per second each on one service
 //! process over loopback TCP, for SECONDS. Robots are spread over a few
-//! client sessions (one thread each, frames paced on a fixed schedule); each
-//! robot declares its `sense` key and publisher and subscribes to its own
-//! `cmd` key, where commands are matched to frames by `seq`. Prints frames sent, commands received, frames lost, and the
-//! round trip's p50, p99 and max:
+//! client sessions (one thread each); each robot declares its `sense` key and
+//! publisher, subscribes to its own `cmd` key, where commands are matched to
+//! frames by `seq`, and sends at its own phase of the period (`BURST=1`: each
+//! session's robots back to back). Prints frames sent, commands received,
+//! frames lost, and the round trip's p50, p90, p99 and max:
 //! `cargo run --release -p operant-zenoh --example fleet [ROBOTS] [HZ] [SECONDS] [SESSIONS]`.
+//! `FLEET_CONNECT=ENDPOINT` measures a service in another process instead.
 
 use operant_zenoh::messages::{Cmd, Sense};
 use operant_zenoh::net::{serve_loopback, zenoh_config};
