@@ -5,6 +5,7 @@
 use crate::slcan::{self, Decoder, Event};
 use crate::virtual_rover::VirtualAgilex;
 use operant_link::LinkError;
+use operant_link::serving::Ending;
 use operant_link::transport::Port;
 use std::time::{Duration, Instant};
 
@@ -17,12 +18,14 @@ pub fn session(
 ) -> Result<(), LinkError> {
     let (mut dec, mut events, mut frames) = (Decoder::default(), Vec::new(), Vec::new());
     let (mut buf, mut out) = (vec![0u8; 1024], Vec::new());
+    let mut ending = Ending::new(stop);
     loop {
-        if stop() {
+        if ending.now() {
             return Ok(());
         }
         rover.tick(epoch.elapsed().as_secs_f64(), &mut frames);
         let n = match port.read_some(&mut buf, Duration::from_millis(5)) {
+            Ok(n) if ending.drained(n) => return Ok(()),
             Ok(n) => n,
             Err(LinkError::Closed(_)) => return Ok(()),
             Err(e) => return Err(e),

@@ -6,6 +6,7 @@
 use crate::lines::Lines;
 use crate::virtual_robot::VirtualKhepera;
 use operant_link::LinkError;
+use operant_link::serving::Ending;
 use operant_link::transport::Port;
 use std::collections::VecDeque;
 use std::time::{Duration, Instant};
@@ -52,8 +53,9 @@ pub fn session(
     let mut buf = vec![0u8; 1024];
     let mut answered = 0u64;
     let mut replies = 0u64;
+    let mut ending = Ending::new(stop);
     loop {
-        if stop() {
+        if ending.now() {
             return Ok(());
         }
         let now = t();
@@ -69,6 +71,7 @@ pub fn session(
             .front()
             .map_or(0.05, |(due, _)| (due - now).clamp(0.0, 0.05));
         let n = match port.read_some(&mut buf, Duration::from_secs_f64(wait)) {
+            Ok(n) if ending.drained(n) => return Ok(()),
             Ok(n) => n,
             Err(LinkError::Closed(_)) => return Ok(()),
             Err(e) => return Err(e),

@@ -4,7 +4,7 @@
 
 use crate::Address;
 use crate::transport::{self, Port};
-use std::time::Duration;
+use std::time::{Duration, Instant};
 
 /// Parse the address and apply a `--baud` override to a serial one.
 pub fn address(s: Option<&str>, baud: Option<u32>) -> Result<Address, String> {
@@ -70,6 +70,38 @@ pub fn exit_code(name: &str, r: Result<(), String>) -> std::process::ExitCode {
     }
 }
 
+/// A virtual robot session's end on `stop` (SIGTERM): what the client has
+/// already sent is still read and handled, until a read comes back empty or
+/// a bound passes, so the last commands (a link's stop, a CLOSE) are in the
+/// ground truth its stats report.
+pub struct Ending<'a> {
+    stop: &'a dyn Fn() -> bool,
+    until: Option<Instant>,
+}
+
+impl<'a> Ending<'a> {
+    /// How long a stopped session keeps reading at most.
+    pub const DRAIN: Duration = Duration::from_millis(200);
+
+    /// Watching `stop`.
+    pub fn new(stop: &'a dyn Fn() -> bool) -> Self {
+        Self { stop, until: None }
+    }
+
+    /// Check before each read: true when the session should end now.
+    pub fn now(&mut self) -> bool {
+        if self.until.is_none() && (self.stop)() {
+            self.until = Some(Instant::now() + Self::DRAIN);
+        }
+        self.until.is_some_and(|d| Instant::now() >= d)
+    }
+
+    /// After a read of `n` bytes: true when stopping and nothing more came.
+    pub fn drained(&self, n: usize) -> bool {
+        self.until.is_some() && n == 0
+    }
+}
+
 /// `PORT` (on 127.0.0.1) or `HOST:PORT`.
 pub fn bind_address(s: &str) -> String {
     if s.contains(':') {
@@ -124,6 +156,23 @@ pub fn serve_tcp(
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn a_stopped_session_reads_until_drained_or_the_bound() {
+        let stop = || true;
+        let mut e = Ending::new(&stop);
+        assert!(!e.now(), "the first check starts draining");
+        assert!(!e.drained(12), "bytes still came");
+        assert!(e.drained(0), "nothing more: end");
+        std::thread::sleep(Ending::DRAIN + Duration::from_millis(20));
+        assert!(e.now(), "the bound passed");
+        let go_on = || false;
+        let mut e = Ending::new(&go_on);
+        assert!(
+            !e.now() && !e.drained(0),
+            "not stopping: an empty read is no end"
+        );
+    }
 
     #[test]
     fn baud_overrides_only_serial_addresses() {

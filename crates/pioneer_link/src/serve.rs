@@ -6,6 +6,7 @@
 use crate::packet::Decoder;
 use crate::virtual_robot::VirtualPioneer;
 use operant_link::LinkError;
+use operant_link::serving::Ending;
 use operant_link::transport::Port;
 use std::time::{Duration, Instant};
 
@@ -33,13 +34,15 @@ pub fn session(
     let mut decoder = Decoder::default();
     let (mut buf, mut packets, mut out) = (vec![0u8; 1024], Vec::new(), Vec::new());
     let (mut commands, mut sips) = (0u64, 0u64);
+    let mut ending = Ending::new(stop);
     loop {
-        if stop() {
+        if ending.now() {
             return Ok(());
         }
         robot.tick(t(), &mut out);
         send(port, &mut out, faults, &mut sips)?;
         let n = match port.read_some(&mut buf, Duration::from_millis(5)) {
+            Ok(n) if ending.drained(n) => return Ok(()),
             Ok(n) => n,
             Err(LinkError::Closed(_)) => return Ok(()),
             Err(e) => return Err(e),
