@@ -44,6 +44,9 @@ enum Command {
         /// Seconds without frames before a robot gets a stop command.
         #[arg(long, default_value_t = 0.5)]
         watchdog: f64,
+        /// Robots served at most; a frame from one more is answered on its error key.
+        #[arg(long, default_value_t = 10_000)]
+        max_robots: usize,
         /// Directory of learned states (<robot>.json), loaded on a robot's first frame.
         #[arg(long)]
         state_dir: Option<PathBuf>,
@@ -92,6 +95,7 @@ fn run(cli: Cli) -> Result<(), String> {
         params: None,
         layout: "khepera".into(),
         watchdog: 0.5,
+        max_robots: 10_000,
         state_dir: None,
         save_every: 10.0,
     }) {
@@ -99,6 +103,7 @@ fn run(cli: Cli) -> Result<(), String> {
             params,
             layout,
             watchdog,
+            max_robots,
             state_dir,
             save_every,
         } => {
@@ -126,6 +131,7 @@ fn run(cli: Cli) -> Result<(), String> {
                 default_layout,
                 watchdog,
                 state_dir,
+                max_robots,
             };
             let quit = Arc::new(AtomicBool::new(false));
             let q = quit.clone();

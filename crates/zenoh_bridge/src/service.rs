@@ -18,6 +18,9 @@ pub struct Config {
     pub watchdog: f64,
     /// Where learned states live (`<dir>/<robot>.json`), if anywhere.
     pub state_dir: Option<PathBuf>,
+    /// At most this many robots: a frame from one more is refused with an
+    /// error (bounding what stray or hostile keys can make the service hold).
+    pub max_robots: usize,
 }
 
 impl Default for Config {
@@ -27,6 +30,7 @@ impl Default for Config {
             default_layout: Some(preset("khepera").expect("preset")),
             watchdog: 0.5,
             state_dir: None,
+            max_robots: 10_000,
         }
     }
 }
@@ -177,6 +181,16 @@ impl Service {
             .decode(bytes)
             .map_err(|e| format!("not a sense frame: {e}"));
         if !self.robots.contains_key(robot) {
+            if self.robots.len() >= self.config.max_robots {
+                return Answer::Error(ErrorMsg {
+                    seq: parsed.ok().map(|s| s.seq),
+                    error: format!(
+                        "robot {robot:?} refused: this service already serves {} robots \
+                         (--max-robots)",
+                        self.robots.len()
+                    ),
+                });
+            }
             let decl = parsed.as_ref().ok().and_then(|s| s.layout.clone());
             match self.make_robot(robot, decl.as_ref()) {
                 Ok(r) => {

@@ -165,3 +165,27 @@ fn cbor_frames_are_understood_and_the_robot_is_answered_in_cbor() {
         Answer::Error(_)
     ));
 }
+
+#[test]
+fn a_robot_beyond_max_robots_is_refused_and_the_others_go_on() {
+    let mut s = Service::new(Config {
+        max_robots: 2,
+        ..Config::default()
+    });
+    for r in ["a", "b"] {
+        assert!(matches!(
+            s.on_sense(r, &frame(1, false), 0.0),
+            Answer::Cmd(_)
+        ));
+    }
+    let e = error_of(s.on_sense("c", &frame(1, false), 0.0));
+    assert!(e.contains("\"c\" refused") && e.contains("2 robots"), "{e}");
+    assert!(!s.robots.contains_key("c"), "no controller was made for it");
+    // Garbage from yet another id makes nothing either.
+    error_of(s.on_sense("d", b"{not json", 0.0));
+    assert_eq!(s.robots.len(), 2);
+    assert!(matches!(
+        s.on_sense("a", &frame(2, false), 0.1),
+        Answer::Cmd(_)
+    ));
+}
