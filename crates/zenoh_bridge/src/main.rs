@@ -108,17 +108,7 @@ fn run(cli: Cli) -> Result<(), String> {
             save_every,
         } => {
             let params = match params {
-                Some(f) => {
-                    let t =
-                        std::fs::read_to_string(&f).map_err(|e| format!("{}: {e}", f.display()))?;
-                    let p: operant_core::Params = if f.extension().is_some_and(|e| e == "json") {
-                        serde_json::from_str(&t).map_err(|e| format!("{}: {e}", f.display()))?
-                    } else {
-                        toml_params(&t).map_err(|e| format!("{}: {e}", f.display()))?
-                    };
-                    p.validate().map_err(|e| e.to_string())?;
-                    p
-                }
+                Some(f) => operant_store::load_params(&f)?,
                 None => operant_core::Params::default(),
             };
             let default_layout = match layout.as_str() {
@@ -214,10 +204,6 @@ fn evaluate_train_evaluate(
 }
 
 /// Params from TOML.
-fn toml_params(text: &str) -> Result<operant_core::Params, String> {
-    toml::from_str(text).map_err(|e| e.to_string())
-}
-
 fn main() -> std::process::ExitCode {
     match run(Cli::parse()) {
         Ok(()) => std::process::ExitCode::SUCCESS,
