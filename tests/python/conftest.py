@@ -3,6 +3,7 @@
 import json
 import os
 import pathlib
+import socket
 import subprocess
 
 import pytest
@@ -25,12 +26,26 @@ def dist():
     return DIST
 
 
+def cargo_bin(package):
+    """The debug binary of `package` (cargo builds it if `cargo test` has not)."""
+    subprocess.run(["cargo", "build", "-q", "-p", package], cwd=ROOT, check=True)
+    return pathlib.Path(os.environ.get("CARGO_TARGET_DIR", ROOT / "target")) / "debug" / package
+
+
+def free_port(kind=socket.SOCK_STREAM):
+    """A loopback port free now (TCP by default, `socket.SOCK_DGRAM` for UDP)."""
+    s = socket.socket(socket.AF_INET, kind)
+    s.bind(("127.0.0.1", 0))
+    port = s.getsockname()[1]
+    s.close()
+    return port
+
+
 @pytest.fixture(scope="session")
 def operant_cli():
     """Run the `operant` CLI (the debug build `cargo test` already made; the
     model and simulator are optimised in it) and return its JSON on stdout."""
-    subprocess.run(["cargo", "build", "-q", "-p", "operant"], cwd=ROOT, check=True)
-    exe = pathlib.Path(os.environ.get("CARGO_TARGET_DIR", ROOT / "target")) / "debug" / "operant"
+    exe = cargo_bin("operant")
 
     def run(*args):
         out = subprocess.run(

@@ -6,7 +6,6 @@ cantools, and faults on the bus stop the link."""
 
 import math
 import os
-import pathlib
 import pty
 import select
 import subprocess
@@ -17,15 +16,15 @@ import can
 import cantools
 import pytest
 
-ROOT = pathlib.Path(__file__).resolve().parents[2]
+from conftest import ROOT, cargo_bin, free_port
+
 DBC_PATH = ROOT / "tests" / "can" / "operant_rover.dbc"
 RANGES = ",".join([f"RANGES_A.range_{i}" for i in range(4)] + [f"RANGES_B.range_{i}" for i in range(4, 7)])
 
 
 @pytest.fixture(scope="module")
 def can_exe():
-    subprocess.run(["cargo", "build", "-q", "-p", "can-link"], cwd=ROOT, check=True)
-    return pathlib.Path(os.environ.get("CARGO_TARGET_DIR", ROOT / "target")) / "debug" / "can-link"
+    return cargo_bin("can-link")
 
 
 @pytest.fixture(scope="module")
@@ -192,15 +191,11 @@ def test_ranges_from_a_zenoh_sense_key_and_their_loss_stops_the_link(can_exe, db
     # zenoh peer publishes sense frames (metres) for robot "r1"; can-link
     # drives on them and stops with a message once they stop coming.
     import json
-    import socket
     import time
 
     import zenoh
 
-    s = socket.socket()
-    s.bind(("127.0.0.1", 0))
-    port = s.getsockname()[1]
-    s.close()
+    port = free_port()
     conf = zenoh.Config()
     conf.insert_json5("listen/endpoints", json.dumps([f"tcp/127.0.0.1:{port}"]))
     conf.insert_json5("scouting/multicast/enabled", "false")

@@ -4,31 +4,24 @@ heartbeat, the setpoint's frame, type mask, units and sign, learning to
 avoid obstacles through MAVLink (Fig 11's protocol), and the faults."""
 
 import math
-import os
-import pathlib
 import socket
 import subprocess
 import time
 
 import pytest
 
+from conftest import ROOT, cargo_bin, free_port
 from mav_rover import RANGES, Rover
 
-ROOT = pathlib.Path(__file__).resolve().parents[2]
 
 
 def free_udp_port():
-    s = socket.socket(socket.AF_INET, socket.SOCK_DGRAM)
-    s.bind(("127.0.0.1", 0))
-    port = s.getsockname()[1]
-    s.close()
-    return port
+    return free_port(socket.SOCK_DGRAM)
 
 
 @pytest.fixture(scope="module")
 def link_exe():
-    subprocess.run(["cargo", "build", "-q", "-p", "mavlink-link"], cwd=ROOT, check=True)
-    return pathlib.Path(os.environ.get("CARGO_TARGET_DIR", ROOT / "target")) / "debug" / "mavlink-link"
+    return cargo_bin("mavlink-link")
 
 
 def run(exe, seed, *args, rover_kw=None, timeout=300):

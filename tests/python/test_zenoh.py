@@ -3,10 +3,7 @@ version as the Rust crate): frames in, commands matched by seq, state and
 control queryables, and a restart after kill -9 (issue #5)."""
 
 import json
-import os
-import pathlib
 import signal
-import socket
 import subprocess
 import time
 
@@ -14,23 +11,14 @@ import jsonschema
 import pytest
 import zenoh
 
-from conftest import ROOT
+from conftest import ROOT, cargo_bin, free_port
 
 ROBOT = "py1"
 
 
-def free_port():
-    s = socket.socket()
-    s.bind(("127.0.0.1", 0))
-    port = s.getsockname()[1]
-    s.close()
-    return port
-
-
 @pytest.fixture(scope="module")
 def service_exe():
-    subprocess.run(["cargo", "build", "-q", "-p", "operant-zenoh"], cwd=ROOT, check=True)
-    return pathlib.Path(os.environ.get("CARGO_TARGET_DIR", ROOT / "target")) / "debug" / "operant-zenoh"
+    return cargo_bin("operant-zenoh")
 
 
 def start(exe, port, state_dir):

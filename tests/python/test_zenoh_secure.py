@@ -12,8 +12,8 @@ import time
 import pytest
 import zenoh
 
-from conftest import ROOT
-from test_zenoh import free_port, service_exe  # noqa: F401 (fixture)
+from conftest import ROOT, cargo_bin, free_port
+from test_zenoh import service_exe  # noqa: F401 (fixture)
 
 SECURE = ROOT / "crates" / "zenoh_bridge" / "config" / "secure"
 
@@ -143,13 +143,12 @@ def test_connections_without_a_certificate_of_the_ca_are_refused(secured):
         zenoh.open(c)  # plain TCP: the service listens on TLS only
 
 
-def test_a_khepera_link_drives_through_the_secured_service_as_itself_only(secured, service_exe, tmp_path):  # noqa: F811
+def test_a_khepera_link_drives_through_the_secured_service_as_itself_only(secured, tmp_path):
     """khepera-link --zenoh with robot.json5 (its certificate, common name r1):
     as r1 it runs; claiming to be r2 with r1's certificate it hears no command
     and stops with an error (exit 1)."""
     port, _, _ = secured
-    subprocess.run(["cargo", "build", "-q", "-p", "khepera-link"], cwd=ROOT, check=True)
-    exe = service_exe.parent / "khepera-link"
+    exe = cargo_bin("khepera-link")
 
     def drive(robot_id):
         sim = subprocess.Popen(
