@@ -26,6 +26,10 @@ if [ ${#DEBS[@]} -gt 0 ]; then
   fi
 fi
 
+# One full build, not edited afterwards: incremental caches would only take
+# disk (about 2 GB for this workspace).
+export CARGO_INCREMENTAL="${CARGO_INCREMENTAL:-0}"
+
 log "cargo fmt --check"
 cargo fmt --all -- --check
 

@@ -1,5 +1,6 @@
 """Shared fixtures: the FMUs built by `cargo xtask fmu`, and the Rust CLI."""
 
+import functools
 import json
 import os
 import pathlib
@@ -26,9 +27,18 @@ def dist():
     return DIST
 
 
+@functools.cache
+def _test_build():
+    """`cargo test --workspace --no-run`: the build `cargo test` made (a no-op
+    after it), so the binaries here have its features and no second copy of
+    zenoh and its dependencies is built (`cargo build -p X` unifies features
+    per package and would build one for each)."""
+    subprocess.run(["cargo", "test", "--workspace", "--no-run", "-q"], cwd=ROOT, check=True)
+
+
 def cargo_bin(package):
-    """The debug binary of `package` (cargo builds it if `cargo test` has not)."""
-    subprocess.run(["cargo", "build", "-q", "-p", package], cwd=ROOT, check=True)
+    """The debug binary of `package`, as `cargo test --workspace` builds it."""
+    _test_build()
     return pathlib.Path(os.environ.get("CARGO_TARGET_DIR", ROOT / "target")) / "debug" / package
 
 
