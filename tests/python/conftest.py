@@ -39,7 +39,11 @@ def _test_build():
 def cargo_bin(package):
     """The debug binary of `package`, as `cargo test --workspace` builds it."""
     _test_build()
-    return pathlib.Path(os.environ.get("CARGO_TARGET_DIR", ROOT / "target")) / "debug" / package
+    exe = pathlib.Path(os.environ.get("CARGO_TARGET_DIR", ROOT / "target")) / "debug" / package
+    if not exe.exists():
+        # cargo test builds a package's binary only for its integration tests.
+        subprocess.run(["cargo", "build", "-q", "-p", package], cwd=ROOT, check=True)
+    return exe
 
 
 def free_port(kind=socket.SOCK_STREAM):

@@ -83,9 +83,10 @@ def _evaluate(dist, ctl, seed):
 
 
 def test_closed_loop_learns_to_avoid_and_matches_the_rust_simulator(dist, operant_cli):
-    """Fig 11 through two FMUs and fmpy: the section 5 protocol (each node in
-    turn until a collision or the time limit; the arena frees the robot), with
-    evaluations before and after 20 training collisions."""
+    """Fig 11 through two FMUs and fmpy: the explore protocol (each node
+    executed in turn until a collision or the time limit; the arena frees the
+    robot), with evaluations before and after 20 training collisions, equal to
+    the simulator's `--explore` run."""
     seed, target = 1, 20
     ctl = Slave(dist / KHEPERA_CTL, name="controller").init()
     arena = Slave(dist / KHEPERA_ARENA, name="arena", start={"seed": seed, "free_after_collision": True}).init()
@@ -109,7 +110,9 @@ def test_closed_loop_learns_to_avoid_and_matches_the_rust_simulator(dist, operan
     ctl.close()
     arena.close()
     assert before >= 10 * max(after, 1) or (before >= 400 and after == 0), (before, after)
-    rust = operant_cli("experiment", "learning-curve", "--trials", "1", "--seed", str(seed), "--all-sensors")
+    rust = operant_cli(
+        "experiment", "learning-curve", "--trials", "1", "--seed", str(seed), "--all-sensors", "--explore"
+    )
     evals = [e["collision_steps"] for e in rust["trials"][0]]
     assert (before, after) == (evals[0], evals[target // 5]), (before, after, evals)
 
@@ -211,13 +214,14 @@ def test_wrong_guid_fails_instantiation_cleanly(dist):
 
 
 def test_weights_learned_with_the_cli_are_the_controllers_start_state(operant_cli, tmp_path):
-    """`operant experiment weights --all-sensors` writes a controller snapshot;
+    """`operant experiment weights --all-sensors --explore` (the FMU's layout,
+    trained as its `explore_node` trains) writes a controller snapshot;
     `cargo xtask fmu --state` puts it in resources/; the FMU starts trained."""
     import subprocess
 
     from conftest import ROOT
 
-    operant_cli("experiment", "weights", "--all-sensors", "--trials", "1")
+    operant_cli("experiment", "weights", "--all-sensors", "--explore", "--trials", "1")
     snap = ROOT / "target" / "pytest-out" / "controller_khepera.json"
     assert snap.exists()
     subprocess.run(

@@ -42,6 +42,12 @@ struct Common {
     /// the FMUs' controller variants do, not the paper's six front ones.
     #[arg(long)]
     all_sensors: bool,
+    /// Train with the explore protocol of the links, the FMUs' `explore_node`
+    /// and zenoh's sim-robot (each node executed in turn, one way round the
+    /// map, until a collision or the arena's diagonal crossing), not Fig 11's
+    /// brief desired nodes.
+    #[arg(long)]
+    explore: bool,
 }
 
 #[derive(Subcommand)]
@@ -92,6 +98,7 @@ fn run(names: &[&str], robots: Vec<Robot>, c: &Common, reproduce: bool) -> Resul
         trials: c.trials as usize,
         robots,
         all_sensors: c.all_sensors,
+        explore: c.explore,
         progress: Box::new(move |m| b.set_message(m.to_string())),
     };
     let t0 = Instant::now();

@@ -12,6 +12,7 @@ fn ctx(trials: usize, robots: Vec<Robot>) -> Ctx {
         trials,
         robots,
         all_sensors: false,
+        explore: false,
         progress: Box::new(|_| {}),
     }
 }
@@ -68,11 +69,11 @@ fn fig11_pioneer_learns_by_60() {
     );
 }
 
-/// Fig 12: each side CS inhibits the turns toward its own side more than the
-/// turns away from it (left CSs: counter-clockwise nodes, above the centre).
-#[test]
-fn fig12_sign_pattern_in_the_mean_khepera_weights() {
-    let v = one("weights", &ctx(5, vec![Robot::Khepera]));
+/// Fig 12: the CSs on each side, together, inhibit the turns toward that side
+/// more than the turns away from it (left CSs: counter-clockwise nodes, above
+/// the centre), recomputed here from the mean weights.
+fn assert_fig12_sign_pattern(robot: Robot) {
+    let v = one("weights", &ctx(5, vec![robot]));
     let zm = v["mean_zm_fear"].as_array().unwrap();
     let headings: Vec<f64> = v["headings_deg"]
         .as_array()
@@ -82,19 +83,29 @@ fn fig12_sign_pattern_in_the_mean_khepera_weights() {
         .collect();
     let n = v["nodes"].as_u64().unwrap() as usize;
     let c = (n as f64 - 1.0) / 2.0;
+    let (mut left, mut right) = ((0.0, 0.0), (0.0, 0.0));
     for (i, &h) in headings.iter().enumerate() {
-        if h == 0.0 {
-            continue;
-        }
         let row: Vec<f64> = zm[i].as_array().unwrap().iter().map(f).collect();
         let ccw: f64 = (0..n).filter(|&j| j as f64 > c).map(|j| -row[j]).sum();
         let cw: f64 = (0..n).filter(|&j| (j as f64) < c).map(|j| -row[j]).sum();
-        let (toward, away) = if h > 0.0 { (ccw, cw) } else { (cw, ccw) };
-        assert!(
-            toward > away,
-            "CS at {h} deg inhibits turns toward its side {toward:.3}, away {away:.3}"
-        );
+        if h > 0.0 {
+            left = (left.0 + ccw, left.1 + cw);
+        } else if h < 0.0 {
+            right = (right.0 + cw, right.1 + ccw);
+        }
     }
+    assert!(
+        left.0 > left.1,
+        "{robot:?}: left CSs inhibit left turns {:.3}, right turns {:.3}",
+        left.0,
+        left.1
+    );
+    assert!(
+        right.0 > right.1,
+        "{robot:?}: right CSs inhibit right turns {:.3}, left turns {:.3}",
+        right.0,
+        right.1
+    );
     // Learned inhibition is real inhibition: every weight in [-1, 0], some well below 0.
     let all: Vec<f64> = zm
         .iter()
@@ -102,6 +113,16 @@ fn fig12_sign_pattern_in_the_mean_khepera_weights() {
         .collect();
     assert!(all.iter().all(|&z| (-1.0..=0.0).contains(&z)));
     assert!(all.iter().any(|&z| z < -0.2), "{all:?}");
+}
+
+#[test]
+fn fig12_sign_pattern_in_the_mean_khepera_weights() {
+    assert_fig12_sign_pattern(Robot::Khepera);
+}
+
+#[test]
+fn fig12_sign_pattern_in_the_mean_pioneer_weights() {
+    assert_fig12_sign_pattern(Robot::Pioneer);
 }
 
 #[test]

@@ -132,9 +132,12 @@ pub struct Params {
     pub p: f64,
     /// M, learning rate of polyvalent-cell-to-map weights (eqs 7, 11); at most 1
     /// so that the weights stay in [-1, 0] and [0, 1]. Sweep: 0.2 (0.5 learns
-    /// as fast but the worst trial relapses more often; 0.1 is slower).
+    /// as fast with a weaker Fig 12 pattern; 0.1 is slower).
     pub m: f64,
-    /// Reward UCS: a rise of summed normalised light input above this in one step.
+    /// Reward UCS: a rise of summed normalised light input above this in one
+    /// step. In a dark arena the Khepera's light-sensor noise alone fires it on
+    /// about 5% of steps (0.03: under 1%, but the link and FMU learning tests
+    /// then do worse; an open problem, see the README).
     pub reward_threshold: f64,
     /// Gain from the target angle (rad) to the desired angular velocity alpha (rad/s):
     /// "the angular velocity is proportional to the angle between the robot's
@@ -154,8 +157,8 @@ pub struct Params {
     pub ucs_onset_only: bool,
     /// When eqs 7 and 11 learn.
     pub map_learning: MapLearning,
-    /// Which node eqs 7 and 11 credit. Default G (desired), as printed: under the
-    /// Fig 11 protocol the turned-on node is both desired and executed (sweep).
+    /// Which node eqs 7 and 11 credit. Default G (desired), as printed: the node
+    /// the Fig 11 protocol turned on (sweep: crediting J does much worse).
     pub credit: Credit,
     /// Run the gated-dipole hunger cycle (section 4.3). Off: hunger is always
     /// on, the simplification of section 4.2.

@@ -181,7 +181,7 @@ impl Rover {
         while r.vehicle.heartbeat_age(r.now()).is_none() {
             if Instant::now() >= deadline {
                 return Err(LinkError::Timeout(format!(
-                    "{address}: no vehicle heartbeat in {:.0} s",
+                    "{address}: no vehicle heartbeat in {} s",
                     wait.as_secs_f64()
                 )));
             }

@@ -1,5 +1,8 @@
 //! Print a Fig 11 learning curve with coverage and Fig 12 selectivity:
-//! `cargo run --release -p operant-sim --example curve [khepera|pioneer] [trials] [params.toml]`.
+//! `cargo run --release -p operant-sim --example curve [khepera|pioneer] [trials] [params TOML text]`.
+//! Environment: `SEED` (first seed, 1), `NODE_LIMIT` (steps per node, 0: 1 s),
+//! `FORCED` (training executes the node), `LIGHTS` (keep the Khepera's light
+//! CSs), `ALL` (every sensor of the body), `SUMMARY` (a one-line count of trials meeting the bars).
 use operant_sim::{Body, Scenario, fig12, learning_curve};
 fn main() {
     let robot = std::env::args().nth(1).unwrap_or_else(|| "khepera".into());
@@ -18,9 +21,27 @@ fn main() {
             Scenario::builtin("khepera_cluttered").unwrap(),
         ),
     };
+    let body = if std::env::var("ALL").is_ok() {
+        body.all_sensors()
+    } else {
+        body
+    };
+    let body = if std::env::var("LIGHTS").is_ok() {
+        body
+    } else {
+        body.proximity_only()
+    };
     let cfg = learning_curve::Config {
         trials,
-        forced: std::env::var("UNFORCED").is_err(),
+        forced: std::env::var("FORCED").is_ok(),
+        seed: std::env::var("SEED")
+            .ok()
+            .and_then(|s| s.parse().ok())
+            .unwrap_or(1),
+        node_time_limit: std::env::var("NODE_LIMIT")
+            .ok()
+            .and_then(|s| s.parse().ok())
+            .unwrap_or(0),
         ..Default::default()
     };
     let t = std::time::Instant::now();
@@ -46,5 +67,31 @@ fn main() {
         .filter(|t| fig12::every_side_cs_selective(t.controller.state(), &h))
         .count();
     println!("selectivity {} all-side {all}/{}", sel.join(" "), tr.len());
+    if std::env::var("SUMMARY").is_ok() {
+        let at = |k: usize| -> Vec<usize> {
+            c.trials
+                .iter()
+                .map(|t| t.get(k).map_or(500, |e| e.collision_steps))
+                .collect()
+        };
+        let (a50, a80) = (at(50 / cfg.eval_every), at(80 / cfg.eval_every));
+        let ok50 = a50.iter().filter(|&&v| v <= 10).count();
+        let ok80 = a80.iter().filter(|&&v| v <= 25).count();
+        let pos = tr
+            .iter()
+            .filter(|t| fig12::selectivity(t.controller.state(), &h) > 0.0)
+            .count();
+        let mut cells: Vec<usize> = c
+            .trials
+            .iter()
+            .map(|t| t.last().map_or(0, |e| e.cells))
+            .collect();
+        cells.sort();
+        println!(
+            "SUMMARY <=10@50 {ok50}/{n} <=25@80 {ok80}/{n} sel>0 {pos}/{n} all-side {all}/{n} cells@80 median {}",
+            cells[cells.len() / 2],
+            n = tr.len()
+        );
+    }
     eprintln!("{:?}", t.elapsed());
 }

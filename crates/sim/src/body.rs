@@ -114,6 +114,13 @@ impl Body {
         self
     }
 
+    /// The same body with its light CSs out of use: the single-drive avoidance
+    /// network of the paper's Fig 2, as Figs 11 and 12 were trained.
+    pub fn proximity_only(mut self) -> Self {
+        self.used_light.clear();
+        self
+    }
+
     /// The built-in Khepera II (`bodies/khepera.toml`).
     pub fn khepera() -> Self {
         Self::from_toml(include_str!("../../../bodies/khepera.toml")).expect("built-in body")

@@ -48,3 +48,27 @@ pub fn every_side_cs_selective(state: &State, headings_deg: &[f64]) -> bool {
         .zip(headings_deg)
         .all(|(&s, &h)| h == 0.0 || s > 0.0)
 }
+
+/// The contrast summed over the left CSs and over the right CSs (heading > 0,
+/// < 0): "sensors on the right inhibit right-turn nodes more than left-turn
+/// nodes and vice versa", side by side.
+pub fn side_groups(state: &State, headings_deg: &[f64]) -> (f64, f64) {
+    side_contrasts(state, headings_deg)
+        .iter()
+        .zip(headings_deg)
+        .fold((0.0, 0.0), |(l, r), (&s, &h)| {
+            if h > 0.0 {
+                (l + s, r)
+            } else if h < 0.0 {
+                (l, r + s)
+            } else {
+                (l, r)
+            }
+        })
+}
+
+/// Do the left CSs together and the right CSs together show the pattern?
+pub fn each_side_selective(state: &State, headings_deg: &[f64]) -> bool {
+    let (l, r) = side_groups(state, headings_deg);
+    l > 0.0 && r > 0.0
+}

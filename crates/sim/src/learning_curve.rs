@@ -1,18 +1,19 @@
 //! Fig 11: collisions in 500 steps against training collisions.
 //!
-//! From zero weights, training turns on each angular-map node in turn until a
-//! collision event or a time limit, frees the robot (back off, turn in place)
-//! and moves to the next node. "Turning on" a node means the robot executes
-//! that node's angular velocity (eq 10) while the network, told that node is
-//! the desired one, learns: eq 7 then credits G, the desired node, exactly as
-//! printed, and G is the node that collided. (Making it only the desired node
-//! and letting the map steer makes the exploration depend on what was learned,
-//! and the curve falls and then climbs again: see `forced` and the sweep.)
+//! From zero weights, training turns on each angular-map node in turn (back
+//! and forth across the map) until a collision event or a brief time limit
+//! (`training::NODE_TIME_S`), frees the robot after a collision (back off,
+//! turn in place), turns it in place after a time limit, and moves to the next
+//! node. "Turning on" a node makes it the desired node (its target angle), so
+//! eq 7 credits G, the desired node, exactly as printed, while the map steers
+//! (`forced = false`, the default); `forced = true` executes the node's
+//! angular velocity (eq 10) instead, which learns avoidance as fast but a
+//! weaker Fig 12 pattern (see the sweep).
 //! Every `eval_every` training collisions, a copy of the controller with
 //! learning off runs `eval_steps` steps from a new random start with no
 //! target, and the steps spent in collision are counted, with the area covered.
 
-use crate::training::{Driver, Explorer, diagonal_steps};
+use crate::training::{Driver, Explorer, Protocol, diagonal_steps, node_time_limit};
 use crate::{Body, Scenario, World};
 use operant_core::{Controller, Params};
 use serde::Serialize;
@@ -29,13 +30,29 @@ pub struct Config {
     /// Steps per evaluation run.
     pub eval_steps: usize,
     /// Steps a node stays on without a collision before the next one; 0 means
-    /// the time to cross the arena's diagonal at cruise speed.
+    /// `training::NODE_TIME_S` (1 s) of robot time.
     pub node_time_limit: usize,
     /// First seed.
     pub seed: u64,
-    /// Training executes the turned-on node (true, the default), or only makes
-    /// it the desired node and lets the map steer (false).
+    /// Training executes the turned-on node (true), or only makes it the
+    /// desired node and lets the map steer (false, the default).
     pub forced: bool,
+    /// The order of nodes (`Brief` by default).
+    pub protocol: Protocol,
+}
+
+impl Config {
+    /// The explore protocol of the links, the FMUs and zenoh's sim-robot: each
+    /// node executed in turn, one way round the map, until a collision or the
+    /// time to cross `scenario`'s diagonal.
+    pub fn explore(self, body: &Body, scenario: &Scenario) -> Self {
+        Self {
+            forced: true,
+            protocol: Protocol::Explore,
+            node_time_limit: diagonal_steps(body, scenario),
+            ..self
+        }
+    }
 }
 
 impl Default for Config {
@@ -47,7 +64,8 @@ impl Default for Config {
             eval_steps: 500,
             node_time_limit: 0,
             seed: 1,
-            forced: true,
+            forced: false,
+            protocol: Protocol::Brief,
         }
     }
 }
@@ -163,10 +181,10 @@ pub fn trial(params: &Params, body: &Body, scenario: &Scenario, cfg: &Config, se
     let eval_seed = |k: usize| seed.wrapping_mul(1_000_003).wrapping_add(k as u64);
     let mut evals = vec![evaluate(&ctl, body, scenario, cfg.eval_steps, eval_seed(0))];
     let time_limit = match cfg.node_time_limit {
-        0 => diagonal_steps(body, scenario),
+        0 => node_time_limit(body),
         n => n,
     };
-    let mut explorer = Explorer::new(time_limit, cfg.forced);
+    let mut explorer = Explorer::new(time_limit, cfg.forced, cfg.protocol);
     let mut collisions = 0usize;
     for _ in 0..STEP_GUARD {
         if collisions >= cfg.max_collisions {

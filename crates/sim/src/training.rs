@@ -1,14 +1,43 @@
 //! The training protocol of section 5, shared by every experiment: each
 //! angular-map node is turned on in turn until a collision event or a time
 //! limit; after a collision the robot gets free (back off, turn in place).
+//! Two orders (`Protocol`): `Brief`, the Fig 11 and 12 experiments', and
+//! `Explore`, what the links' `explore` and the FMU and zenoh front doors do.
 
 use crate::{Body, Scenario, World};
 use operant_core::{Controller, MotorCommand, SensorFrame};
+use serde::Serialize;
+
+/// How the explorer goes from node to node.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
+#[serde(rename_all = "snake_case")]
+pub enum Protocol {
+    /// Back and forth across the map (0, 1, ..., N-1, N-2, ..., 1, 0, 1, ...),
+    /// and a turn in place to a fresh heading after a node's time limit: no
+    /// node always follows one turning the other way, so the mean weights
+    /// take no left-right lean from the order.
+    Brief,
+    /// Round the map one way (0, 1, ..., N-1, 0, ...), each node starting
+    /// where the last one left the robot.
+    Explore,
+}
 
 /// Steps to cross the arena's diagonal at cruise speed: the default time limit
 /// per node, so that an outer node circling in free space still hands over.
 pub fn diagonal_steps(body: &Body, scenario: &Scenario) -> usize {
     (scenario.width.hypot(scenario.height) / (body.cruise_speed * body.dt)).ceil() as usize
+}
+
+/// How long one node stays on without a collision, in robot seconds: "a brief
+/// time" (section 5). Circling on one node for long, a robot meets obstacles
+/// with the outer side of its turn and learns Fig 12's pattern reversed
+/// (measured on the Pioneer with the diagonal crossing: 1 of 20 trials
+/// selective; with 1 s, 20 of 20; README, "a brief time").
+pub const NODE_TIME_S: f64 = 1.0;
+
+/// `NODE_TIME_S` in control periods of `body`.
+pub fn node_time_limit(body: &Body) -> usize {
+    ((NODE_TIME_S / body.dt).ceil() as usize).max(1)
 }
 
 /// What one protocol step did.
@@ -29,9 +58,12 @@ pub struct Outcome {
 pub struct Explorer {
     /// The node turned on now.
     pub node: usize,
+    /// Position in the back-and-forth sweep of the nodes.
+    sweep: usize,
     on_node: usize,
     time_limit: usize,
     forced: bool,
+    protocol: Protocol,
     collided: bool,
     frame: SensorFrame,
 }
@@ -39,20 +71,33 @@ pub struct Explorer {
 impl Explorer {
     /// Start at node 0. `forced`: the robot executes the turned-on node's
     /// angular velocity (eq 10); otherwise the node is only the desired one.
-    pub fn new(time_limit: usize, forced: bool) -> Self {
+    pub fn new(time_limit: usize, forced: bool, protocol: Protocol) -> Self {
         Self {
             node: 0,
+            sweep: 0,
             on_node: 0,
             time_limit: time_limit.max(1),
             forced,
+            protocol,
             collided: false,
             frame: SensorFrame::default(),
         }
     }
 
+    /// The next node in the protocol's order.
     fn next_node(&mut self, nodes: usize) {
-        self.node = (self.node + 1) % nodes;
         self.on_node = 0;
+        if self.protocol == Protocol::Explore {
+            self.node = (self.node + 1) % nodes;
+            return;
+        }
+        let period = (2 * nodes).saturating_sub(2).max(1);
+        self.sweep = (self.sweep + 1) % period;
+        self.node = if self.sweep < nodes {
+            self.sweep
+        } else {
+            period - self.sweep
+        };
     }
 
     /// One step: sense, let the controller learn, then free the robot after a
@@ -78,6 +123,9 @@ impl Explorer {
             self.collided = world.drive(cmd.wheel_left, cmd.wheel_right);
             self.on_node += 1;
             if self.on_node >= self.time_limit {
+                if self.protocol == Protocol::Brief {
+                    world.turn_random();
+                }
                 self.next_node(nodes);
             }
         }

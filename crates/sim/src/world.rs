@@ -351,13 +351,20 @@ impl World {
     }
 
     /// Get free after a collision: back off a body diameter, then turn in
-    /// place through a random angle of 90 to 270 degrees (turning is never blocked).
+    /// place through a random angle (`turn_random`).
     pub fn free(&mut self) {
         let v = self.body.cruise_speed.abs().max(1e-3);
         let back = (2.0 * self.body.radius / (v * self.body.dt)).ceil() as usize;
         for _ in 0..back {
             self.drive(-v, -v);
         }
+        self.turn_random();
+    }
+
+    /// Turn in place, counter-clockwise, through a random angle of 90 to 270
+    /// degrees (turning is never blocked).
+    pub fn turn_random(&mut self) {
+        let v = self.body.cruise_speed.abs().max(1e-3);
         let w = 2.0 * v / self.body.wheel_base; // rad/s turning in place at +-v
         let angle = self.rng.range(0.5, 1.5) * std::f64::consts::PI;
         let turn = (angle / (w * self.body.dt)).ceil() as usize;

@@ -3,7 +3,31 @@
 use super::{Ctx, Robot};
 use crate::plot::{Band, Figure, Path2, Series};
 use crate::report::{Claim, Plot, Report, csv};
-use operant_sim::learning_curve::{self, Config, Point};
+use operant_sim::learning_curve::{self, Config, Curve, Point, Trial};
+use operant_sim::{Body, Scenario};
+use std::sync::{Arc, Mutex};
+
+type Trained = Arc<(Curve, Vec<Trial>)>;
+
+/// `learning_curve::run`, remembered for the life of the process: `reproduce`
+/// trains each robot once for Figs 11 and 12 (and the target run), not three
+/// times. Keyed by everything that determines the result; the same inputs give
+/// the same trials bit for bit, so a remembered run is the run.
+pub fn trained(ctx: &Ctx, body: &Body, scenario: &Scenario, cfg: &Config) -> Trained {
+    static RUNS: Mutex<Vec<(String, Trained)>> = Mutex::new(Vec::new());
+    let key = serde_json::to_string(&(&ctx.params, body, scenario, cfg)).unwrap_or_default();
+    let known = |runs: &Vec<(String, Trained)>| {
+        runs.iter().find(|(k, _)| *k == key).map(|(_, t)| t.clone())
+    };
+    if let Some(t) = RUNS.lock().ok().and_then(|r| known(&r)) {
+        return t;
+    }
+    let t = Arc::new(learning_curve::run(&ctx.params, body, scenario, cfg));
+    if let Ok(mut runs) = RUNS.lock() {
+        runs.push((key, t.clone()));
+    }
+    t
+}
 
 /// The first evaluation point whose median is at most `bar`, if any.
 pub fn first_at_most(points: &[Point], bar: f64) -> Option<usize> {
@@ -16,12 +40,9 @@ pub fn first_at_most(points: &[Point], bar: f64) -> Option<usize> {
 /// Run the Fig 11 protocol for one robot.
 pub fn run(ctx: &Ctx, robot: Robot) -> Report {
     let (body, scenario) = robot.setup_for(ctx);
-    let cfg = Config {
-        trials: ctx.trials,
-        seed: ctx.seed,
-        ..Config::default()
-    };
-    let (curve, trials) = learning_curve::run(&ctx.params, &body, &scenario, &cfg);
+    let cfg = robot.protocol(ctx, &body, &scenario);
+    let run = trained(ctx, &body, &scenario, &cfg);
+    let (curve, trials) = (&run.0, &run.1);
     let pts = &curve.points;
     let untrained = pts.first().map_or(0.0, |p| p.median);
     let last = pts.last().cloned();

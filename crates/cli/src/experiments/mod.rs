@@ -34,10 +34,17 @@ pub enum Robot {
 }
 
 impl Robot {
-    /// Its body and obstacle arena.
+    /// Its body and obstacle arena, with the proximity CSs only: the paper's
+    /// single-drive avoidance network (Fig 2). In an arena without lights the
+    /// light CSs carry only sensor noise, whose rises fire the reward UCS on
+    /// about 5% of steps, and the pleasure drive then learns the proximity CSs
+    /// through eq 5 and wins against fear with an unlearned map.
     pub fn setup(self) -> (Body, Scenario) {
         match self {
-            Robot::Khepera => (Body::khepera(), builtin("khepera_cluttered")),
+            Robot::Khepera => (
+                Body::khepera().proximity_only(),
+                builtin("khepera_cluttered"),
+            ),
             Robot::Pioneer => (Body::pioneer(), builtin("pioneer_lab")),
         }
     }
@@ -46,6 +53,33 @@ impl Robot {
     pub fn setup_for(self, ctx: &Ctx) -> (Body, Scenario) {
         let (b, s) = self.setup();
         (if ctx.all_sensors { b.all_sensors() } else { b }, s)
+    }
+
+    /// The Fig 11 protocol for this robot in `scenario`: training runs to 80
+    /// collisions (Fig 11's axis) for the Khepera, to 60 (section 5's "about
+    /// 60") for the Pioneer, whose trained robot meets an obstacle only every
+    /// few thousand steps in the lab's wide spaces; `ctx.explore` picks the
+    /// links' explore protocol.
+    pub fn protocol(
+        self,
+        ctx: &Ctx,
+        body: &Body,
+        scenario: &Scenario,
+    ) -> operant_sim::learning_curve::Config {
+        let cfg = operant_sim::learning_curve::Config {
+            trials: ctx.trials,
+            seed: ctx.seed,
+            max_collisions: match self {
+                Robot::Khepera => 80,
+                Robot::Pioneer => 60,
+            },
+            ..Default::default()
+        };
+        if ctx.explore {
+            cfg.explore(body, scenario)
+        } else {
+            cfg
+        }
     }
 
     /// Lower-case name.
@@ -75,6 +109,8 @@ pub struct Ctx {
     /// Use every sensor of the body, not the paper's six front ones (the
     /// layout of the FMUs' controller variants).
     pub all_sensors: bool,
+    /// Train with the links' explore protocol (`learning_curve::Config::explore`).
+    pub explore: bool,
     /// Called with a short message as work progresses.
     pub progress: Box<dyn Fn(&str) + Send + Sync>,
 }

@@ -15,11 +15,18 @@ pub struct Variant {
     pub name: String,
     /// Parameters.
     pub params: Params,
-    /// Training executes the turned-on node.
+    /// Training executes the turned-on node (the default protocol only makes it
+    /// the desired node).
     pub forced: bool,
     /// Also run the approach test (the rows that change eq 1, where light
     /// CSs are affected as much as proximity CSs).
     pub approach: bool,
+    /// Steps per node in training (0: the protocol's 1 s).
+    pub node_time_limit: usize,
+    /// Keep the Khepera's light CSs in the layout (the arena has no light).
+    pub light_css: bool,
+    /// Train with the links' explore protocol (`Config::explore`).
+    pub explore: bool,
 }
 
 /// The variants: the default, a one-at-a-time sweep of A, T_y and M, and each option ablated.
@@ -30,8 +37,11 @@ pub fn variants(base: &Params) -> Vec<Variant> {
         Variant {
             name: name.into(),
             params: p,
-            forced: true,
+            forced: learning_curve::Config::default().forced,
             approach: false,
+            node_time_limit: 0,
+            light_css: false,
+            explore: false,
         }
     };
     let mut out = vec![v("default", &|_| {})];
@@ -64,9 +74,28 @@ pub fn variants(base: &Params) -> Vec<Variant> {
     out.push(v("nodes=11 (the paper's N)", &|p| p.nodes = 11));
     out.push(v("sigma=5", &|p| p.sigma = 5.0));
     out.push(v("w_m=3", &|p| p.w_m = 3.0));
-    let mut unforced = v("training steers by the map (not forced)", &|_| {});
-    unforced.forced = false;
-    out.push(unforced);
+    let mut forced = v("training executes the node (forced)", &|_| {});
+    forced.forced = true;
+    out.push(forced);
+    let mut long = v(
+        "each node on for the arena's diagonal crossing (21 s), not 1 s",
+        &|_| {},
+    );
+    let (body, scenario) = Robot::Khepera.setup();
+    long.node_time_limit = operant_sim::training::diagonal_steps(&body, &scenario);
+    out.push(long);
+    let mut lights = v(
+        "with the light CSs in the layout (no light in the arena)",
+        &|_| {},
+    );
+    lights.light_css = true;
+    out.push(lights);
+    let mut explore = v(
+        "the links' explore protocol (forced, one way, diagonal crossing)",
+        &|_| {},
+    );
+    explore.explore = true;
+    out.push(explore);
     let mut literal = v("Params::literal() (the printed equations)", &|_| {});
     literal.params = Params::literal();
     out.push(literal);
@@ -101,6 +130,7 @@ pub struct Row {
 /// Run every variant.
 pub fn run(ctx: &Ctx) -> Report {
     let (body, scenario) = Robot::Khepera.setup();
+    let with_lights = operant_sim::Body::khepera();
     let headings = body.used_headings();
     let vars = variants(&ctx.params);
     let results = par::map(vars.len(), |k| {
@@ -109,9 +139,16 @@ pub fn run(ctx: &Ctx) -> Report {
             trials: ctx.trials,
             seed: ctx.seed,
             forced: var.forced,
+            node_time_limit: var.node_time_limit,
             ..Default::default()
         };
-        let (curve, trials) = learning_curve::run(&var.params, &body, &scenario, &cfg);
+        let cfg = if var.explore {
+            cfg.explore(&body, &scenario)
+        } else {
+            cfg
+        };
+        let body = if var.light_css { &with_lights } else { &body };
+        let (curve, trials) = learning_curve::run(&var.params, body, &scenario, &cfg);
         let at = |c: usize| curve.points.iter().find(|p| p.training_collisions == c);
         let sel: Vec<f64> = trials
             .iter()
@@ -159,7 +196,7 @@ pub fn run(ctx: &Ctx) -> Report {
         "default",
         "stm_trace=0 (eq 1 exactly)",
         "map_learning=drive_firing (as printed)",
-        "training steers by the map (not forced)",
+        "training executes the node (forced)",
         "Params::literal() (the printed equations)",
     ];
     let series = results

@@ -4,7 +4,7 @@ use super::{Ctx, Robot, median};
 use crate::plot::{Figure, Path2};
 use crate::report::{Claim, Plot, Report, csv};
 use operant_core::Controller;
-use operant_sim::{learning_curve, par, target};
+use operant_sim::{par, target};
 
 /// Goals per controller.
 pub const GOALS: usize = 20;
@@ -16,12 +16,9 @@ pub const REACH: f64 = 0.03;
 /// Trained (Fig 11 protocol) against untrained controllers on the same goals.
 pub fn run(ctx: &Ctx) -> Report {
     let (body, scenario) = Robot::Khepera.setup();
-    let cfg = learning_curve::Config {
-        trials: ctx.trials,
-        seed: ctx.seed,
-        ..Default::default()
-    };
-    let (_, trials) = learning_curve::run(&ctx.params, &body, &scenario, &cfg);
+    let cfg = Robot::Khepera.protocol(ctx, &body, &scenario);
+    let run = super::learning_curve::trained(ctx, &body, &scenario, &cfg);
+    let trials = &run.1;
     let (layout, wheels) = body.layout();
     let fresh = Controller::new(ctx.params.clone(), layout, wheels).expect("valid params");
     let goals: Vec<[f64; 2]> = (0..GOALS as u64)

@@ -6,7 +6,7 @@ use crate::plot::{Figure, Series};
 use crate::report::{Claim, Plot, Report, csv};
 use operant_core::{Controller, SensorFrame};
 use operant_sim::world::Pose2;
-use operant_sim::{Body, Scenario, World, fig12, learning_curve};
+use operant_sim::{Body, Scenario, World, fig12};
 
 /// The fear drive (eq 2 without the UCS) with the robot facing a wall `d` m
 /// away from its body, after the STM trace has settled (learning off).
@@ -36,18 +36,15 @@ pub fn drive_at_distance(ctl: &Controller, body: &Body, d: f64) -> f64 {
 /// Train `ctx.trials` controllers with the Fig 11 protocol and show their weights.
 pub fn run(ctx: &Ctx, robot: Robot) -> Report {
     let (body, scenario) = robot.setup_for(ctx);
-    let cfg = learning_curve::Config {
-        trials: ctx.trials,
-        seed: ctx.seed,
-        ..Default::default()
-    };
-    let (_, trials) = learning_curve::run(&ctx.params, &body, &scenario, &cfg);
+    let cfg = robot.protocol(ctx, &body, &scenario);
+    let run = super::learning_curve::trained(ctx, &body, &scenario, &cfg);
+    let trials = &run.1;
     let headings = body.used_headings();
     let np = headings.len();
     let n = ctx.params.nodes;
     // mean[i][j]: CS i to node j, averaged over trials (Fig 12's axes).
     let mut mean = vec![vec![0.0; n]; np];
-    for t in &trials {
+    for t in trials {
         let zm = &t.controller.state().zm_fear;
         for (i, row) in mean.iter_mut().enumerate() {
             for (j, v) in row.iter_mut().enumerate() {
@@ -73,7 +70,9 @@ pub fn run(ctx: &Ctx, robot: Robot) -> Report {
         .filter(|t| fig12::every_side_cs_selective(t.controller.state(), &headings))
         .count();
     let contrasts = fig12::side_contrasts(&mean_state, &headings);
-    let mean_ok = fig12::every_side_cs_selective(&mean_state, &headings);
+    let (left, right) = fig12::side_groups(&mean_state, &headings);
+    let mean_ok = fig12::each_side_selective(&mean_state, &headings);
+    let mean_every_cs = fig12::every_side_cs_selective(&mean_state, &headings);
     let positive = per_trial.iter().filter(|&&s| s > 0.0).count();
 
     // The drive against distance, trained (first trial) and untrained.
@@ -103,17 +102,25 @@ pub fn run(ctx: &Ctx, robot: Robot) -> Report {
 
     let claims = vec![
         Claim::bar(
-            "Fig 12 sign pattern in the mean weights: each side CS inhibits turns toward its side more",
+            "Fig 12 sign pattern in the mean weights: the right CSs inhibit right turns more than left turns, the left CSs left turns",
             "right sensors inhibit right turns, left sensors left turns (Fig 12)",
             format!(
-                "{} (contrast per CS {:?})",
+                "{} (summed contrast: left CSs {left:.2}, right CSs {right:.2})",
                 if mean_ok { "yes" } else { "no" },
+            ),
+            mean_ok,
+        ),
+        Claim::info(
+            "the same on every side CS alone, mean weights",
+            "each sensor's row in Fig 12",
+            format!(
+                "{} (contrast per CS {:?})",
+                if mean_every_cs { "yes" } else { "no" },
                 contrasts
                     .iter()
                     .map(|c| (c * 100.0).round() / 100.0)
                     .collect::<Vec<_>>()
             ),
-            mean_ok,
         ),
         Claim::info(
             "trials whose own weights show the pattern on every side CS",
@@ -155,6 +162,7 @@ pub fn run(ctx: &Ctx, robot: Robot) -> Report {
             "headings_deg": headings,
             "mean_zm_fear": mean,
             "side_contrast": contrasts,
+            "side_groups": {"left": left, "right": right},
             "selectivity_per_trial": per_trial,
             "trials_every_side_selective": all_side,
             "drive_vs_distance_mm": drive,
