@@ -1,5 +1,5 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="2.0" modelName="OperantControllerKhepera" guid="{9ed7dd8e-65cd-72df-49be-7e9ff2514548}" description="Chang &amp; Gaudiano&apos;s conditioning network (eqs 1-11, fear and pleasure drives, hunger cycle): one cycle per doStep" generationTool="operant-fmu 0.1.0" variableNamingConvention="structured" numberOfEventIndicators="0">
+<fmiModelDescription fmiVersion="2.0" modelName="OperantControllerKhepera" guid="{7fbd072c-c531-7566-d19a-0d3938fad27b}" description="Chang &amp; Gaudiano&apos;s conditioning network (eqs 1-11, fear and pleasure drives, hunger cycle): one cycle per doStep" generationTool="operant-fmu 0.1.0" variableNamingConvention="structured" numberOfEventIndicators="0">
   <CoSimulation modelIdentifier="OperantControllerKhepera" canHandleVariableCommunicationStepSize="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" canNotUseMemoryManagementFunctions="true" canBeInstantiatedOnlyOncePerProcess="false" providesDirectionalDerivative="false"/>
   <UnitDefinitions>
     <Unit name="m/s"/>
@@ -74,133 +74,136 @@
     <ScalarVariable name="p" valueReference="19" causality="parameter" variability="fixed" description="operant_core::Params field (see the crate docs)">
       <Real start="0.2"/>
     </ScalarVariable>
-    <ScalarVariable name="reward_threshold" valueReference="20" causality="parameter" variability="fixed" description="operant_core::Params field (see the crate docs)">
+    <ScalarVariable name="reward_floor" valueReference="20" causality="parameter" variability="fixed" description="operant_core::Params field (see the crate docs)">
+      <Real start="0.1"/>
+    </ScalarVariable>
+    <ScalarVariable name="reward_threshold" valueReference="21" causality="parameter" variability="fixed" description="operant_core::Params field (see the crate docs)">
       <Real start="0.02"/>
     </ScalarVariable>
-    <ScalarVariable name="sigma" valueReference="21" causality="parameter" variability="fixed" description="operant_core::Params field (see the crate docs)">
+    <ScalarVariable name="sigma" valueReference="22" causality="parameter" variability="fixed" description="operant_core::Params field (see the crate docs)">
       <Real start="20.0"/>
     </ScalarVariable>
-    <ScalarVariable name="stm_trace" valueReference="22" causality="parameter" variability="fixed" description="operant_core::Params field (see the crate docs)">
+    <ScalarVariable name="stm_trace" valueReference="23" causality="parameter" variability="fixed" description="operant_core::Params field (see the crate docs)">
       <Real start="0.8"/>
     </ScalarVariable>
-    <ScalarVariable name="t_y" valueReference="23" causality="parameter" variability="fixed" description="operant_core::Params field (see the crate docs)">
+    <ScalarVariable name="t_y" valueReference="24" causality="parameter" variability="fixed" description="operant_core::Params field (see the crate docs)">
       <Real start="0.02"/>
     </ScalarVariable>
-    <ScalarVariable name="target_gain" valueReference="24" causality="parameter" variability="fixed" description="operant_core::Params field (see the crate docs)">
+    <ScalarVariable name="target_gain" valueReference="25" causality="parameter" variability="fixed" description="operant_core::Params field (see the crate docs)">
       <Real start="1.0"/>
     </ScalarVariable>
-    <ScalarVariable name="trace_freeze_on_collision" valueReference="25" causality="parameter" variability="fixed" description="operant_core::Params field (see the crate docs)">
+    <ScalarVariable name="trace_freeze_on_collision" valueReference="26" causality="parameter" variability="fixed" description="operant_core::Params field (see the crate docs)">
       <Boolean start="true"/>
     </ScalarVariable>
-    <ScalarVariable name="trace_role" valueReference="26" causality="parameter" variability="fixed" description="operant_core::Params field (see the crate docs)">
+    <ScalarVariable name="trace_role" valueReference="27" causality="parameter" variability="fixed" description="operant_core::Params field (see the crate docs)">
       <String start="all"/>
     </ScalarVariable>
-    <ScalarVariable name="ucs_onset_only" valueReference="27" causality="parameter" variability="fixed" description="operant_core::Params field (see the crate docs)">
+    <ScalarVariable name="ucs_onset_only" valueReference="28" causality="parameter" variability="fixed" description="operant_core::Params field (see the crate docs)">
       <Boolean start="true"/>
     </ScalarVariable>
-    <ScalarVariable name="w_m" valueReference="28" causality="parameter" variability="fixed" description="operant_core::Params field (see the crate docs)">
+    <ScalarVariable name="w_m" valueReference="29" causality="parameter" variability="fixed" description="operant_core::Params field (see the crate docs)">
       <Real start="8.0"/>
     </ScalarVariable>
-    <ScalarVariable name="learning" valueReference="29" causality="parameter" variability="tunable" description="learning on (false: evaluation mode, weights untouched)">
+    <ScalarVariable name="learning" valueReference="30" causality="parameter" variability="tunable" description="learning on (false: evaluation mode, weights untouched)">
       <Boolean start="true"/>
     </ScalarVariable>
-    <ScalarVariable name="proximity[1]" valueReference="30" causality="input" variability="continuous" description="raw IR reading, larger = closer">
+    <ScalarVariable name="proximity[1]" valueReference="31" causality="input" variability="continuous" description="raw IR reading, larger = closer">
       <Real start="0.0" min="0.0"/>
     </ScalarVariable>
-    <ScalarVariable name="proximity[2]" valueReference="31" causality="input" variability="continuous" description="raw IR reading, larger = closer">
+    <ScalarVariable name="proximity[2]" valueReference="32" causality="input" variability="continuous" description="raw IR reading, larger = closer">
       <Real start="0.0" min="0.0"/>
     </ScalarVariable>
-    <ScalarVariable name="proximity[3]" valueReference="32" causality="input" variability="continuous" description="raw IR reading, larger = closer">
+    <ScalarVariable name="proximity[3]" valueReference="33" causality="input" variability="continuous" description="raw IR reading, larger = closer">
       <Real start="0.0" min="0.0"/>
     </ScalarVariable>
-    <ScalarVariable name="proximity[4]" valueReference="33" causality="input" variability="continuous" description="raw IR reading, larger = closer">
+    <ScalarVariable name="proximity[4]" valueReference="34" causality="input" variability="continuous" description="raw IR reading, larger = closer">
       <Real start="0.0" min="0.0"/>
     </ScalarVariable>
-    <ScalarVariable name="proximity[5]" valueReference="34" causality="input" variability="continuous" description="raw IR reading, larger = closer">
+    <ScalarVariable name="proximity[5]" valueReference="35" causality="input" variability="continuous" description="raw IR reading, larger = closer">
       <Real start="0.0" min="0.0"/>
     </ScalarVariable>
-    <ScalarVariable name="proximity[6]" valueReference="35" causality="input" variability="continuous" description="raw IR reading, larger = closer">
+    <ScalarVariable name="proximity[6]" valueReference="36" causality="input" variability="continuous" description="raw IR reading, larger = closer">
       <Real start="0.0" min="0.0"/>
     </ScalarVariable>
-    <ScalarVariable name="proximity[7]" valueReference="36" causality="input" variability="continuous" description="raw IR reading, larger = closer">
+    <ScalarVariable name="proximity[7]" valueReference="37" causality="input" variability="continuous" description="raw IR reading, larger = closer">
       <Real start="0.0" min="0.0"/>
     </ScalarVariable>
-    <ScalarVariable name="proximity[8]" valueReference="37" causality="input" variability="continuous" description="raw IR reading, larger = closer">
+    <ScalarVariable name="proximity[8]" valueReference="38" causality="input" variability="continuous" description="raw IR reading, larger = closer">
       <Real start="0.0" min="0.0"/>
     </ScalarVariable>
-    <ScalarVariable name="light[1]" valueReference="38" causality="input" variability="continuous" description="raw ambient light reading, lower = brighter">
+    <ScalarVariable name="light[1]" valueReference="39" causality="input" variability="continuous" description="raw ambient light reading, lower = brighter">
       <Real start="500.0" min="0.0"/>
     </ScalarVariable>
-    <ScalarVariable name="light[2]" valueReference="39" causality="input" variability="continuous" description="raw ambient light reading, lower = brighter">
+    <ScalarVariable name="light[2]" valueReference="40" causality="input" variability="continuous" description="raw ambient light reading, lower = brighter">
       <Real start="500.0" min="0.0"/>
     </ScalarVariable>
-    <ScalarVariable name="light[3]" valueReference="40" causality="input" variability="continuous" description="raw ambient light reading, lower = brighter">
+    <ScalarVariable name="light[3]" valueReference="41" causality="input" variability="continuous" description="raw ambient light reading, lower = brighter">
       <Real start="500.0" min="0.0"/>
     </ScalarVariable>
-    <ScalarVariable name="light[4]" valueReference="41" causality="input" variability="continuous" description="raw ambient light reading, lower = brighter">
+    <ScalarVariable name="light[4]" valueReference="42" causality="input" variability="continuous" description="raw ambient light reading, lower = brighter">
       <Real start="500.0" min="0.0"/>
     </ScalarVariable>
-    <ScalarVariable name="light[5]" valueReference="42" causality="input" variability="continuous" description="raw ambient light reading, lower = brighter">
+    <ScalarVariable name="light[5]" valueReference="43" causality="input" variability="continuous" description="raw ambient light reading, lower = brighter">
       <Real start="500.0" min="0.0"/>
     </ScalarVariable>
-    <ScalarVariable name="light[6]" valueReference="43" causality="input" variability="continuous" description="raw ambient light reading, lower = brighter">
+    <ScalarVariable name="light[6]" valueReference="44" causality="input" variability="continuous" description="raw ambient light reading, lower = brighter">
       <Real start="500.0" min="0.0"/>
     </ScalarVariable>
-    <ScalarVariable name="light[7]" valueReference="44" causality="input" variability="continuous" description="raw ambient light reading, lower = brighter">
+    <ScalarVariable name="light[7]" valueReference="45" causality="input" variability="continuous" description="raw ambient light reading, lower = brighter">
       <Real start="500.0" min="0.0"/>
     </ScalarVariable>
-    <ScalarVariable name="light[8]" valueReference="45" causality="input" variability="continuous" description="raw ambient light reading, lower = brighter">
+    <ScalarVariable name="light[8]" valueReference="46" causality="input" variability="continuous" description="raw ambient light reading, lower = brighter">
       <Real start="500.0" min="0.0"/>
     </ScalarVariable>
-    <ScalarVariable name="collision" valueReference="46" causality="input" variability="discrete" description="the UCS: bump, minimum range or stalled wheels">
+    <ScalarVariable name="collision" valueReference="47" causality="input" variability="discrete" description="the UCS: bump, minimum range or stalled wheels">
       <Boolean start="false"/>
     </ScalarVariable>
-    <ScalarVariable name="target_angle" valueReference="47" causality="input" variability="continuous" description="heading error to a target, counter-clockwise positive (0 = straight on)">
+    <ScalarVariable name="target_angle" valueReference="48" causality="input" variability="continuous" description="heading error to a target, counter-clockwise positive (0 = straight on)">
       <Real start="0.0" unit="rad" min="-3.141592653589793" max="3.141592653589793"/>
     </ScalarVariable>
-    <ScalarVariable name="explore_node" valueReference="48" causality="input" variability="discrete" description="section 5 training: node k turned on (desired and executed); -1 = off">
+    <ScalarVariable name="explore_node" valueReference="49" causality="input" variability="discrete" description="section 5 training: node k turned on (desired and executed); -1 = off">
       <Integer start="-1" min="-1" max="2147483647"/>
     </ScalarVariable>
-    <ScalarVariable name="omega" valueReference="49" causality="output" variability="continuous" description="angular velocity of the winning node (eq 10), counter-clockwise positive" initial="calculated">
+    <ScalarVariable name="omega" valueReference="50" causality="output" variability="continuous" description="angular velocity of the winning node (eq 10), counter-clockwise positive" initial="calculated">
       <Real unit="rad/s"/>
     </ScalarVariable>
-    <ScalarVariable name="wheel_left" valueReference="50" causality="output" variability="continuous" description="left wheel speed" initial="calculated">
+    <ScalarVariable name="wheel_left" valueReference="51" causality="output" variability="continuous" description="left wheel speed" initial="calculated">
       <Real unit="m/s"/>
     </ScalarVariable>
-    <ScalarVariable name="wheel_right" valueReference="51" causality="output" variability="continuous" description="right wheel speed" initial="calculated">
+    <ScalarVariable name="wheel_right" valueReference="52" causality="output" variability="continuous" description="right wheel speed" initial="calculated">
       <Real unit="m/s"/>
     </ScalarVariable>
-    <ScalarVariable name="winner" valueReference="52" causality="output" variability="discrete" description="J, the winning angular-map node (0 = fastest right turn)" initial="calculated">
+    <ScalarVariable name="winner" valueReference="53" causality="output" variability="discrete" description="J, the winning angular-map node (0 = fastest right turn)" initial="calculated">
       <Integer/>
     </ScalarVariable>
-    <ScalarVariable name="fear" valueReference="53" causality="output" variability="continuous" description="fear drive activation y (eq 2)" initial="calculated">
+    <ScalarVariable name="fear" valueReference="54" causality="output" variability="continuous" description="fear drive activation y (eq 2)" initial="calculated">
       <Real/>
     </ScalarVariable>
-    <ScalarVariable name="pleasure" valueReference="54" causality="output" variability="continuous" description="pleasure drive activation y (eq 2)" initial="calculated">
+    <ScalarVariable name="pleasure" valueReference="55" causality="output" variability="continuous" description="pleasure drive activation y (eq 2)" initial="calculated">
       <Real/>
     </ScalarVariable>
-    <ScalarVariable name="hunger" valueReference="55" causality="output" variability="continuous" description="hunger signal (section 4.3; 1 when the cycle is off)" initial="calculated">
+    <ScalarVariable name="hunger" valueReference="56" causality="output" variability="continuous" description="hunger signal (section 4.3; 1 when the cycle is off)" initial="calculated">
       <Real/>
     </ScalarVariable>
   </ModelVariables>
   <ModelStructure>
     <Outputs>
-      <Unknown index="50"/>
       <Unknown index="51"/>
       <Unknown index="52"/>
       <Unknown index="53"/>
       <Unknown index="54"/>
       <Unknown index="55"/>
       <Unknown index="56"/>
+      <Unknown index="57"/>
     </Outputs>
     <InitialUnknowns>
-      <Unknown index="50"/>
       <Unknown index="51"/>
       <Unknown index="52"/>
       <Unknown index="53"/>
       <Unknown index="54"/>
       <Unknown index="55"/>
       <Unknown index="56"/>
+      <Unknown index="57"/>
     </InitialUnknowns>
   </ModelStructure>
 </fmiModelDescription>

@@ -343,7 +343,8 @@ impl Controller {
         let reward = !light.is_empty()
             && st
                 .last_brightness
-                .is_some_and(|b| brightness - b > p.reward_threshold);
+                .is_some_and(|b| brightness - b > p.reward_threshold)
+            && brightness >= p.reward_floor;
 
         // Hunger homeostatic signal (section 4.3), or always on (section 4.2).
         let (hunger, hungry, eating, food) = if p.hunger_cycle {

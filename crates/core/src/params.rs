@@ -134,11 +134,15 @@ pub struct Params {
     /// so that the weights stay in [-1, 0] and [0, 1]. Sweep: 0.2 (0.5 learns
     /// as fast with a weaker Fig 12 pattern; 0.1 is slower).
     pub m: f64,
-    /// Reward UCS: a rise of summed normalised light input above this in one
-    /// step. In a dark arena the Khepera's light-sensor noise alone fires it on
-    /// about 5% of steps (0.03: under 1%, but the link and FMU learning tests
-    /// then do worse; an open problem, see the README).
+    /// Reward UCS: a rise of summed normalised light input above this in one step.
     pub reward_threshold: f64,
+    /// The reward UCS also needs the summed light input (eq 1 over the light
+    /// CSs) at or above this: a rise in the dark is sensor noise. 0 drops the
+    /// condition. Measured: with 0, a Khepera's 8 light CSs in a dark arena
+    /// fire the reward on 7.6% of steps, and the pleasure drive then learns
+    /// the proximity CSs (eq 5) and beats fear with an unlearned map; with 0.1,
+    /// none, and approach and multi-drive learn exactly as before.
+    pub reward_floor: f64,
     /// Gain from the target angle (rad) to the desired angular velocity alpha (rad/s):
     /// "the angular velocity is proportional to the angle between the robot's
     /// heading and the target" (section 4.1).
@@ -180,6 +184,7 @@ impl Default for Params {
             p: 0.2,
             m: 0.2,
             reward_threshold: 0.02,
+            reward_floor: 0.1,
             target_gain: 1.0,
             stm_trace: 0.8,
             trace_role: TraceRole::All,
@@ -195,9 +200,11 @@ impl Default for Params {
 
 impl Params {
     /// The paper's equations exactly as printed: eq 1 (A = 0, no trace), eq 7 on
-    /// every drive firing, credit to G, a UCS on every step in contact, N = 11.
+    /// every drive firing, credit to G, a UCS on every step in contact, N = 11,
+    /// a reward on any rise of light.
     pub fn literal() -> Self {
         Self {
+            reward_floor: 0.0,
             nodes: 11,
             sigma: 1.0,
             a: 0.0,
@@ -249,6 +256,12 @@ impl Params {
             self.reward_threshold,
             true,
             "must be finite",
+        )?;
+        check(
+            "reward_floor",
+            self.reward_floor,
+            self.reward_floor >= 0.0,
+            "must be >= 0",
         )?;
         check("target_gain", self.target_gain, true, "must be finite")?;
         check(

@@ -118,6 +118,31 @@ fn eq11_rewarded_left_turn_toward_light_fig5() {
     assert!(cmd.omega > 0.0, "turns toward the light: {}", cmd.omega);
 }
 
+/// The reward UCS is a rise of light (section 4.1) where there is light: a
+/// rise within the dark, sensor noise, is none unless `reward_floor` is 0.
+#[test]
+fn a_rise_of_light_in_the_dark_is_no_reward_above_the_floor_it_is() {
+    let dim = |level: f64| -> [f64; 8] { [500.0 - level; 8] };
+    for (floor, rewarded) in [(0.1, false), (0.0, true)] {
+        let mut c = khepera(Params {
+            reward_floor: floor,
+            ..Params::default()
+        });
+        // Eq 1 over the 8 light CSs (A = 1): sum I = 8 * 3/500 -> 8 * 6/500, so
+        // the STM sum goes 0.046 -> 0.088: a rise of 0.042 (> 0.02), below 0.1.
+        c.step(&common::khepera(CLEAR, dim(3.0), false, 0.0))
+            .unwrap();
+        c.step(&common::khepera(CLEAR, dim(6.0), false, 0.0))
+            .unwrap();
+        assert_eq!(c.diagnostics().reward, rewarded, "floor {floor}");
+    }
+    let mut c = khepera(Params::default());
+    c.step(&common::khepera(CLEAR, DARK, false, 0.0)).unwrap();
+    c.step(&common::khepera(CLEAR, LIGHT_LEFT, false, 0.0))
+        .unwrap();
+    assert!(c.diagnostics().reward, "a lamp coming into view is one");
+}
+
 #[test]
 fn evaluation_mode_leaves_weights_untouched() {
     let mut c = khepera(Params::default());
