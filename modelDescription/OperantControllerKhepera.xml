@@ -1,5 +1,5 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="2.0" modelName="OperantControllerKhepera" guid="{7fbd072c-c531-7566-d19a-0d3938fad27b}" description="Chang &amp; Gaudiano&apos;s conditioning network (eqs 1-11, fear and pleasure drives, hunger cycle): one cycle per doStep" generationTool="operant-fmu 0.1.0" variableNamingConvention="structured" numberOfEventIndicators="0">
+<fmiModelDescription fmiVersion="2.0" modelName="OperantControllerKhepera" guid="{5a593b30-3406-7511-2d3d-b569a4f67098}" description="Chang &amp; Gaudiano&apos;s conditioning network (eqs 1-11, fear and pleasure drives, hunger cycle): one cycle per doStep" generationTool="operant-fmu 0.1.0" variableNamingConvention="structured" numberOfEventIndicators="0">
   <CoSimulation modelIdentifier="OperantControllerKhepera" canHandleVariableCommunicationStepSize="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" canNotUseMemoryManagementFunctions="true" canBeInstantiatedOnlyOncePerProcess="false" providesDirectionalDerivative="false"/>
   <UnitDefinitions>
     <Unit name="m/s"/>
@@ -75,7 +75,7 @@
       <Real start="0.2"/>
     </ScalarVariable>
     <ScalarVariable name="reward_floor" valueReference="20" causality="parameter" variability="fixed" description="operant_core::Params field (see the crate docs)">
-      <Real start="0.1"/>
+      <Real start="0.0"/>
     </ScalarVariable>
     <ScalarVariable name="reward_threshold" valueReference="21" causality="parameter" variability="fixed" description="operant_core::Params field (see the crate docs)">
       <Real start="0.02"/>

@@ -1,5 +1,5 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="2.0" modelName="OperantControllerPioneer" guid="{b27a6eae-01d0-b845-756e-8e51139b8b98}" description="Chang &amp; Gaudiano&apos;s conditioning network (eqs 1-11, fear and pleasure drives, hunger cycle): one cycle per doStep" generationTool="operant-fmu 0.1.0" variableNamingConvention="structured" numberOfEventIndicators="0">
+<fmiModelDescription fmiVersion="2.0" modelName="OperantControllerPioneer" guid="{fb260631-3dbe-de76-75c0-e9ab215e9c5f}" description="Chang &amp; Gaudiano&apos;s conditioning network (eqs 1-11, fear and pleasure drives, hunger cycle): one cycle per doStep" generationTool="operant-fmu 0.1.0" variableNamingConvention="structured" numberOfEventIndicators="0">
   <CoSimulation modelIdentifier="OperantControllerPioneer" canHandleVariableCommunicationStepSize="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" canNotUseMemoryManagementFunctions="true" canBeInstantiatedOnlyOncePerProcess="false" providesDirectionalDerivative="false"/>
   <UnitDefinitions>
     <Unit name="m/s"/>
@@ -76,7 +76,7 @@
       <Real start="0.2"/>
     </ScalarVariable>
     <ScalarVariable name="reward_floor" valueReference="20" causality="parameter" variability="fixed" description="operant_core::Params field (see the crate docs)">
-      <Real start="0.1"/>
+      <Real start="0.0"/>
     </ScalarVariable>
     <ScalarVariable name="reward_threshold" valueReference="21" causality="parameter" variability="fixed" description="operant_core::Params field (see the crate docs)">
       <Real start="0.02"/>

@@ -137,11 +137,11 @@ pub struct Params {
     /// Reward UCS: a rise of summed normalised light input above this in one step.
     pub reward_threshold: f64,
     /// The reward UCS also needs the summed light input (eq 1 over the light
-    /// CSs) at or above this: a rise in the dark is sensor noise. 0 drops the
-    /// condition. Measured: with 0, a Khepera's 8 light CSs in a dark arena
-    /// fire the reward on 7.6% of steps, and the pleasure drive then learns
-    /// the proximity CSs (eq 5) and beats fear with an unlearned map; with 0.1,
-    /// none, and approach and multi-drive learn exactly as before.
+    /// CSs) at or above this: a rise in the dark is sensor noise. 0 (the
+    /// default, as before) drops the condition. Measured: with 0, a Khepera's
+    /// 8 light CSs in a dark arena fire the reward on 7.6% of steps, and the
+    /// pleasure drive then learns the proximity CSs (eq 5) and beats fear with
+    /// an unlearned map; with 0.1, none (README, "the light-noise reward").
     pub reward_floor: f64,
     /// Gain from the target angle (rad) to the desired angular velocity alpha (rad/s):
     /// "the angular velocity is proportional to the angle between the robot's
@@ -184,7 +184,7 @@ impl Default for Params {
             p: 0.2,
             m: 0.2,
             reward_threshold: 0.02,
-            reward_floor: 0.1,
+            reward_floor: 0.0,
             target_gain: 1.0,
             stm_trace: 0.8,
             trace_role: TraceRole::All,
@@ -200,11 +200,9 @@ impl Default for Params {
 
 impl Params {
     /// The paper's equations exactly as printed: eq 1 (A = 0, no trace), eq 7 on
-    /// every drive firing, credit to G, a UCS on every step in contact, N = 11,
-    /// a reward on any rise of light.
+    /// every drive firing, credit to G, a UCS on every step in contact, N = 11.
     pub fn literal() -> Self {
         Self {
-            reward_floor: 0.0,
             nodes: 11,
             sigma: 1.0,
             a: 0.0,

@@ -118,8 +118,8 @@ fn eq11_rewarded_left_turn_toward_light_fig5() {
     assert!(cmd.omega > 0.0, "turns toward the light: {}", cmd.omega);
 }
 
-/// The reward UCS is a rise of light (section 4.1) where there is light: a
-/// rise within the dark, sensor noise, is none unless `reward_floor` is 0.
+/// With `reward_floor`, the reward UCS is a rise of light where there is
+/// light: a rise within the dark, sensor noise, is none; with 0 it is one.
 #[test]
 fn a_rise_of_light_in_the_dark_is_no_reward_above_the_floor_it_is() {
     let dim = |level: f64| -> [f64; 8] { [500.0 - level; 8] };
@@ -136,7 +136,10 @@ fn a_rise_of_light_in_the_dark_is_no_reward_above_the_floor_it_is() {
             .unwrap();
         assert_eq!(c.diagnostics().reward, rewarded, "floor {floor}");
     }
-    let mut c = khepera(Params::default());
+    let mut c = khepera(Params {
+        reward_floor: 0.1,
+        ..Params::default()
+    });
     c.step(&common::khepera(CLEAR, DARK, false, 0.0)).unwrap();
     c.step(&common::khepera(CLEAR, LIGHT_LEFT, false, 0.0))
         .unwrap();
