@@ -31,8 +31,9 @@ pub fn diagonal_steps(body: &Body, scenario: &Scenario) -> usize {
 /// How long one node stays on without a collision, in robot seconds: "a brief
 /// time" (section 5). Circling on one node for long, a robot meets obstacles
 /// with the outer side of its turn and learns Fig 12's pattern reversed
-/// (measured on the Pioneer with the diagonal crossing: 1 of 20 trials
-/// selective; with 1 s, 20 of 20; README, "a brief time").
+/// (measured on the Pioneer with the diagonal crossing: summed Fig 12
+/// contrast positive in 6 of 60 trials; with 1 s, 60 of 60; README, "What
+/// made Fig 12 appear").
 pub const NODE_TIME_S: f64 = 1.0;
 
 /// `NODE_TIME_S` in control periods of `body`.
