@@ -6,7 +6,12 @@
 //! session's robots back to back). Prints frames sent, commands received,
 //! frames lost, and the round trip's p50, p90, p99 and max:
 //! `cargo run --release -p operant-zenoh --example fleet [ROBOTS] [HZ] [SECONDS] [SESSIONS]`.
-//! `FLEET_CONNECT=ENDPOINT` measures a service in another process instead.
+//! `FLEET_CONNECT=ENDPOINT` measures a service in another process instead;
+//! `ECHO=1` measures a plain zenoh echo instead of the service (the baseline:
+//! the same keys and QoS, each frame answered with a command of its `seq`,
+//! no model). Before the fleet starts, `PROBE_S` seconds (5) of an idle
+//! stall probe (a thread sleeping 1 ms at a time) show how often this
+//! machine itself stops a runnable thread for more than 5 ms.
 
 use operant_zenoh::messages::{Cmd, Sense};
 use operant_zenoh::net::{serve_loopback, zenoh_config};
@@ -24,6 +29,109 @@ fn arg(k: usize, default: f64) -> f64 {
         .unwrap_or(default)
 }
 
+/// The idle machine's stalls: sleep 1 ms at a time for `seconds`; returns
+/// (oversleeps > 5 ms, their total in s, the largest in s).
+fn stall_probe(seconds: f64) -> (usize, f64, f64) {
+    let end = Instant::now() + Duration::from_secs_f64(seconds);
+    let (mut n, mut total, mut max) = (0, 0.0f64, 0.0f64);
+    while Instant::now() < end {
+        let t = Instant::now();
+        std::thread::sleep(Duration::from_millis(1));
+        let over = t.elapsed().as_secs_f64() - 1e-3;
+        if over > 5e-3 {
+            (n, total) = (n + 1, total + over);
+        }
+        max = max.max(over);
+    }
+    (n, total, max)
+}
+
+/// The baseline service: a plain zenoh peer that answers every frame on the
+/// robot's `cmd` key (a publisher declared per robot, Block and express, as
+/// the service's) with a command carrying the frame's `seq`.
+fn echo_loopback() -> (
+    zenoh::Session,
+    zenoh::pubsub::Subscriber<()>,
+    operant_zenoh::net::Options,
+) {
+    #[derive(serde::Deserialize)]
+    struct Seq {
+        seq: u64,
+    }
+    let port = std::net::TcpListener::bind("127.0.0.1:0")
+        .and_then(|l| l.local_addr())
+        .unwrap()
+        .port();
+    let endpoint = format!("tcp/127.0.0.1:{port}");
+    let server = operant_zenoh::net::Options {
+        listen: vec![endpoint.clone()],
+        ..Default::default()
+    };
+    let session = zenoh::open(zenoh_config(&server).unwrap()).wait().unwrap();
+    // Per robot: its `cmd` publisher and its declared `sense` key (declared
+    // keys get resources in the routing tables, whose routes zenoh caches;
+    // the service does the same).
+    type Declared = (
+        zenoh::pubsub::Publisher<'static>,
+        zenoh::key_expr::KeyExpr<'static>,
+    );
+    let pubs: Mutex<HashMap<String, Declared>> = Mutex::default();
+    let s2 = session.clone();
+    let sub = session
+        .declare_subscriber("operant/*/sense")
+        .callback(move |sample| {
+            let key = sample.key_expr().as_str();
+            let Some(robot) = key
+                .strip_prefix("operant/")
+                .and_then(|k| k.strip_suffix("/sense"))
+            else {
+                return;
+            };
+            let Ok(f) = serde_json::from_slice::<Seq>(&sample.payload().to_bytes()) else {
+                return;
+            };
+            let c = Cmd {
+                seq: f.seq,
+                omega: 0.0,
+                wheel_left: 0.0,
+                wheel_right: 0.0,
+                winner: 0,
+                fear: 0.0,
+                pleasure: 0.0,
+                hunger: 0.0,
+            };
+            let Ok(bytes) = serde_json::to_vec(&c) else {
+                return;
+            };
+            let mut pubs = pubs.lock().unwrap();
+            let (p, _) = pubs.entry(robot.to_string()).or_insert_with(|| {
+                let ke = s2
+                    .declare_keyexpr(format!("operant/{robot}/cmd"))
+                    .wait()
+                    .unwrap();
+                let sense = s2
+                    .declare_keyexpr(format!("operant/{robot}/sense"))
+                    .wait()
+                    .unwrap();
+                let p = s2
+                    .declare_publisher(ke)
+                    .congestion_control(CongestionControl::Block)
+                    .express(true)
+                    .wait()
+                    .unwrap();
+                (p, sense)
+            });
+            let _ = p.put(bytes).encoding(Encoding::APPLICATION_JSON).wait();
+        })
+        .wait()
+        .unwrap();
+    let client = operant_zenoh::net::Options {
+        connect: vec![endpoint],
+        ..Default::default()
+    };
+    (session, sub, client)
+}
+
 fn main() {
     let (robots, hz, seconds, sessions) = (
         arg(1, 1000.0) as usize,
@@ -38,6 +146,8 @@ fn main() {
     // FLEET_CONNECT=ENDPOINT: measure a service running in another process
     // (`operant-zenoh --listen ENDPOINT serve --watchdog 60`) instead of one
     // in this process.
+    let echo = std::env::var("ECHO").is_ok_and(|v| v == "1");
+    let mut echo_peer = None;
     let (running, client) = match std::env::var("FLEET_CONNECT") {
         Ok(e) => (
             None,
@@ -46,11 +156,26 @@ fn main() {
                 ..Default::default()
             },
         ),
+        Err(_) if echo => {
+            let (s, sub, c) = echo_loopback();
+            echo_peer = Some((s, sub));
+            (None, c)
+        }
         Err(_) => {
             let (r, c) = serve_loopback(config).unwrap();
             (Some(r), c)
         }
     };
+    let probe_s: f64 = std::env::var("PROBE_S")
+        .ok()
+        .and_then(|v| v.parse().ok())
+        .unwrap_or(5.0);
+    let (stalls, stalled, worst) = stall_probe(probe_s);
+    println!(
+        "idle machine: {stalls} stalls > 5 ms in {probe_s} s ({:.1}% of the time), the largest {:.1} ms",
+        100.0 * stalled / probe_s.max(1e-9),
+        worst * 1e3
+    );
 
     // Send times by (robot, seq); the subscriber takes them out as commands come.
     let sent: Arc<Mutex<HashMap<(usize, u64), Instant>>> = Arc::default();
@@ -142,6 +267,11 @@ fn main() {
                 // clocks are not in step); BURST=1 sends each session's
                 // robots back to back at the start of the period instead.
                 let burst = std::env::var("BURST").is_ok_and(|v| v == "1");
+                let slot_us: u64 = std::env::var("SLOT_US")
+                    .ok()
+                    .and_then(|v| v.parse().ok())
+                    .unwrap_or(1000)
+                    .max(1);
                 for tick in 0..ticks {
                     for (r, publisher) in ids.iter().zip(&pubs) {
                         let phase = if burst {
@@ -149,7 +279,12 @@ fn main() {
                         } else {
                             *r as f64 / robots as f64
                         };
-                        let due = start + period.mul_f64(tick as f64 + phase);
+                        // Due times are rounded down to `SLOT_US` (1 ms): one
+                        // wake-up of this thread per slot, not per robot.
+                        let offset = period.mul_f64(phase).as_micros() as u64;
+                        let due = start
+                            + period.mul_f64(tick as f64)
+                            + Duration::from_micros(offset - offset % slot_us);
                         match due.checked_duration_since(Instant::now()) {
                             Some(wait) => std::thread::sleep(wait),
                             None => late = late.max(Instant::now() - due),
@@ -192,7 +327,8 @@ fn main() {
         warm.as_secs_f64()
     );
     println!(
-        "robots {robots} at {hz} Hz for {seconds} s over {sessions} sessions: {frames} frames, {} commands, {} lost; round trip p50 {:.2} ms, p90 {:.2} ms, p99 {:.2} ms, max {:.2} ms; senders at most {:.1} ms late",
+        "{}: robots {robots} at {hz} Hz for {seconds} s over {sessions} sessions: {frames} frames, {} commands, {} lost; round trip p50 {:.2} ms, p90 {:.2} ms, p99 {:.2} ms, max {:.2} ms; senders at most {:.1} ms late",
+        if echo { "plain echo" } else { "service" },
         r.len(),
         frames - r.len() as u64,
         q(0.5),
@@ -204,4 +340,5 @@ fn main() {
     if let Some(r) = running {
         r.stop().unwrap();
     }
+    drop(echo_peer);
 }

@@ -61,6 +61,15 @@ pub fn zenoh_config(o: &Options) -> Result<zenoh::Config, String> {
         c.insert_json5("connect/endpoints", &json(&o.connect))
             .map_err(|e| format!("--connect: {e}"))?;
     }
+    if o.config_file.is_none() {
+        // Express commands take a batch each, and zenoh's default data queue
+        // holds 2: a third command in flight made the receive thread wait for
+        // the transmit thread (the fleet benchmark, BENCHMARKS.md). 16 is
+        // zenoh's maximum. A configuration file given with --config decides
+        // this itself.
+        c.insert_json5("transport/link/tx/queue/size/data", "16")
+            .map_err(|e| e.to_string())?;
+    }
     if !o.listen.is_empty() || !o.connect.is_empty() {
         c.insert_json5("scouting/multicast/enabled", "false")
             .map_err(|e| e.to_string())?;
@@ -150,19 +159,25 @@ fn on_sense(
     }) else {
         return;
     };
-    let Ok(mut links) = links.lock() else { return };
-    if known && !links.contains_key(robot) {
-        match RobotKeys::declare(s, k, robot) {
-            Ok(r) => {
-                links.insert(robot.to_string(), Arc::new(r));
+    // The robot's declared keys, taken out of the map so that no lock is held
+    // while the command is sent (a put with congestion control Block can wait
+    // for the link's queue, and the other receive thread must not wait too).
+    let declared = {
+        let Ok(mut links) = links.lock() else { return };
+        if known && !links.contains_key(robot) {
+            match RobotKeys::declare(s, k, robot) {
+                Ok(r) => {
+                    links.insert(robot.to_string(), Arc::new(r));
+                }
+                Err(e) => eprintln!("operant-zenoh: declaring {robot}'s keys: {e}"),
             }
-            Err(e) => eprintln!("operant-zenoh: declaring {robot}'s keys: {e}"),
         }
-    }
+        links.get(robot).cloned()
+    };
     match answer {
         Answer::Cmd(c) => {
             if let Ok(bytes) = format.encode(&c) {
-                match links.get(robot) {
+                match declared {
                     Some(r) => drop(r.cmd.put(bytes).encoding(encoding(format)).wait()),
                     None => put_as(s, &k.key(robot, "cmd"), &c, format),
                 }
@@ -415,5 +430,35 @@ impl Drop for Running {
 pub fn stop_all(session: &zenoh::Session, keys: &Keys, robots: &[String]) {
     for r in robots {
         put(session, &keys.key(r, "cmd"), &Cmd::stop(0));
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn queue(c: &zenoh::Config) -> String {
+        c.get_json("transport/link/tx/queue/size/data").unwrap()
+    }
+
+    #[test]
+    fn express_commands_get_zenohs_largest_data_queue_unless_a_file_decides() {
+        let ours = zenoh_config(&Options::default()).unwrap();
+        assert_eq!(queue(&ours), "16");
+        let dir = std::env::temp_dir().join(format!("operant-queue-{}", std::process::id()));
+        std::fs::create_dir_all(&dir).unwrap();
+        let file = dir.join("z.json5");
+        std::fs::write(
+            &file,
+            "{ transport: { link: { tx: { queue: { size: { data: 4 } } } } } }",
+        )
+        .unwrap();
+        let theirs = zenoh_config(&Options {
+            config_file: Some(file),
+            ..Options::default()
+        })
+        .unwrap();
+        assert_eq!(queue(&theirs), "4");
+        std::fs::remove_dir_all(&dir).unwrap();
     }
 }
