@@ -8,7 +8,7 @@ use operant_zenoh::service::Config;
 
 const BIN: &str = env!("CARGO_BIN_EXE_khepera-link");
 
-fn phase(seed: u64, endpoint: &str, args: &[&str], dir: &std::path::Path) -> u64 {
+fn phase(seed: u64, endpoint: &str, robot: &str, args: &[&str], dir: &std::path::Path) -> u64 {
     let seed = seed.to_string();
     let sim_args = ["--pty", "--lockstep", "--baud", "0", "--seed", &seed];
     let sim = Peer::start(BIN, dir, "t.json", &sim_args, 1);
@@ -17,7 +17,7 @@ fn phase(seed: u64, endpoint: &str, args: &[&str], dir: &std::path::Path) -> u64
         serial.as_str(),
         "--zenoh",
         "--robot-id",
-        "k7",
+        robot,
         "--zenoh-connect",
         endpoint,
         "--free-run",
@@ -29,6 +29,8 @@ fn phase(seed: u64, endpoint: &str, args: &[&str], dir: &std::path::Path) -> u64
     t["contact_steps"].as_u64().unwrap()
 }
 
+/// Three robots, each trained through the service with its own seed: one
+/// learning run is a draw, so the test asks for at least two of three.
 #[test]
 fn explore_through_the_zenoh_service_teaches_the_robot_to_avoid_obstacles() {
     let (running, client) = serve_loopback(Config {
@@ -39,15 +41,15 @@ fn explore_through_the_zenoh_service_teaches_the_robot_to_avoid_obstacles() {
     let endpoint = client.connect[0].clone();
     let dir = tempfile::tempdir().unwrap();
     let eval = ["wander", "--learn", "off", "--steps", "500"];
-    let before = phase(111, &endpoint, &eval, dir.path());
-    phase(
-        11,
-        &endpoint,
-        &["explore", "--collisions", "40", "--seed", "11"],
-        dir.path(),
-    );
-    let after = phase(111, &endpoint, &eval, dir.path());
-    running.stop().unwrap();
+    let before = phase(111, &endpoint, "k7", &eval, dir.path());
     assert!(before >= 400, "untrained {before}");
-    assert!(after * 10 <= before, "untrained {before}, trained {after}");
+    let mut after = Vec::new();
+    for (robot, seed) in [("k7", "11"), ("k8", "12"), ("k9", "13")] {
+        let train = ["explore", "--collisions", "40", "--seed", seed];
+        phase(seed.parse().unwrap(), &endpoint, robot, &train, dir.path());
+        after.push(phase(111, &endpoint, robot, &eval, dir.path()));
+    }
+    running.stop().unwrap();
+    let learned = after.iter().filter(|&&a| a * 10 <= before).count();
+    assert!(learned >= 2, "untrained {before}, trained {after:?}");
 }

@@ -2,7 +2,8 @@
 //! `cargo run --release -p operant-sim --example curve [khepera|pioneer] [trials] [params TOML text]`.
 //! Environment: `SEED` (first seed, 1), `NODE_LIMIT` (steps per node, 0: 1 s),
 //! `FORCED` (training executes the node), `LIGHTS` (keep the Khepera's light
-//! CSs), `ALL` (every sensor of the body), `SUMMARY` (a one-line count of trials meeting the bars).
+//! CSs), `ALL` (every sensor of the body), `EXPLORE` (the links' explore
+//! protocol, `Config::explore`), `SUMMARY` (a one-line count of trials meeting the bars).
 use operant_sim::{Body, Scenario, fig12, learning_curve};
 fn main() {
     let robot = std::env::args().nth(1).unwrap_or_else(|| "khepera".into());
@@ -43,6 +44,11 @@ fn main() {
             .and_then(|s| s.parse().ok())
             .unwrap_or(0),
         ..Default::default()
+    };
+    let cfg = if std::env::var("EXPLORE").is_ok() {
+        cfg.explore(&body, &sc)
+    } else {
+        cfg
     };
     let t = std::time::Instant::now();
     let (c, tr) = learning_curve::run(&params, &body, &sc, &cfg);
