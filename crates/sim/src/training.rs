@@ -105,8 +105,7 @@ impl Explorer {
     /// collision or drive the node for one period.
     pub fn step(&mut self, ctl: &mut Controller, world: &mut World) -> Outcome {
         let nodes = ctl.params().nodes;
-        world.sense(&mut self.frame);
-        self.frame.collision = self.collided || world.at_minimum_range(&self.frame);
+        self.sense(world);
         let cmd = if self.forced {
             ctl.step_node(&self.frame, self.node)
         } else {
@@ -116,12 +115,34 @@ impl Explorer {
         .expect("simulated frames are valid");
         let d = *ctl.diagnostics();
         let in_collision = self.frame.collision;
-        if in_collision {
+        self.advance(world, nodes, (cmd.wheel_left, cmd.wheel_right));
+        Outcome {
+            collision_event: d.collision_ucs,
+            in_collision,
+            reward: d.reward,
+            cmd,
+        }
+    }
+
+    /// The step's frame: the sensors, and a collision if the last drive hit
+    /// something or a range sensor is at its minimum.
+    pub fn sense(&mut self, world: &mut World) -> &SensorFrame {
+        world.sense(&mut self.frame);
+        self.frame.collision = self.collided || world.at_minimum_range(&self.frame);
+        &self.frame
+    }
+
+    /// The step's end, once the controller has answered the frame `sense`
+    /// gave with `wheels` (left, right): after a collision free the robot and
+    /// turn on the next node, otherwise drive one period and hand over once
+    /// the node's time is up.
+    pub fn advance(&mut self, world: &mut World, nodes: usize, wheels: (f64, f64)) {
+        if self.frame.collision {
             world.free();
             self.collided = false;
             self.next_node(nodes);
         } else {
-            self.collided = world.drive(cmd.wheel_left, cmd.wheel_right);
+            self.collided = world.drive(wheels.0, wheels.1);
             self.on_node += 1;
             if self.on_node >= self.time_limit {
                 if self.protocol == Protocol::Brief {
@@ -129,12 +150,6 @@ impl Explorer {
                 }
                 self.next_node(nodes);
             }
-        }
-        Outcome {
-            collision_event: d.collision_ucs,
-            in_collision,
-            reward: d.reward,
-            cmd,
         }
     }
 }

@@ -6,7 +6,7 @@
 use crate::keys::Keys;
 use crate::messages::{Cmd, Sense};
 use crate::net::{Options, zenoh_config};
-use operant_sim::training::diagonal_steps;
+use operant_sim::training::{Explorer, Protocol, diagonal_steps};
 use operant_sim::{Body, Scenario, World};
 use std::time::Duration;
 use zenoh::Wait;
@@ -111,38 +111,38 @@ impl Client {
     }
 }
 
-/// A simulated robot and the protocol state of section 5.
+/// A simulated robot and the explore protocol (the simulator's
+/// `training::Explorer`: each node executed in turn until a collision or the
+/// time to cross the arena's diagonal).
 pub struct SimRobot {
     /// The world.
     pub world: World,
-    collided: bool,
+    explorer: Explorer,
+    driver_collided: bool,
     frame: operant_core::SensorFrame,
-    time_limit: usize,
     nodes: usize,
 }
 
 impl SimRobot {
     /// A robot of `body` in `scenario`, start pose and noise from `seed`.
     pub fn new(body: Body, scenario: &Scenario, seed: u64, nodes: usize) -> Self {
-        let time_limit = diagonal_steps(&body, scenario);
+        let explorer = Explorer::new(diagonal_steps(&body, scenario), true, Protocol::Explore);
         Self {
             world: World::new(body, scenario, seed),
-            collided: false,
+            explorer,
+            driver_collided: false,
             frame: Default::default(),
-            time_limit,
             nodes,
         }
     }
 
-    fn sense(&mut self, explore_node: Option<usize>) -> Sense {
-        self.world.sense(&mut self.frame);
-        self.frame.collision = self.collided || self.world.at_minimum_range(&self.frame);
+    fn message(f: &operant_core::SensorFrame, time: f64, explore_node: Option<usize>) -> Sense {
         Sense {
             seq: 0,
-            time: self.world.time,
-            proximity: self.frame.proximity.clone(),
-            light: self.frame.light.clone(),
-            collision: self.frame.collision,
+            time,
+            proximity: f.proximity.clone(),
+            light: f.light.clone(),
+            collision: f.collision,
             target_angle: 0.0,
             explore_node,
             layout: None,
@@ -151,28 +151,24 @@ impl SimRobot {
 
     /// Train through the service until `events` collision onsets.
     pub fn train(&mut self, c: &mut Client, events: usize) -> Result<usize, String> {
-        let (mut node, mut on, mut n, mut last, mut steps) =
-            (0usize, 0usize, 0usize, false, 0usize);
+        let (mut n, mut last, mut steps) = (0usize, false, 0usize);
         while n < events {
-            let s = self.sense(Some(node));
+            let node = self.explorer.node;
+            let s = Self::message(
+                self.explorer.sense(&mut self.world),
+                self.world.time,
+                Some(node),
+            );
             let col = s.collision;
             let cmd = c.exchange(s)?;
             steps += 1;
             n += usize::from(col && !last);
             last = col;
-            if col {
-                self.world.free();
-                self.collided = false;
-                node = (node + 1) % self.nodes;
-                on = 0;
-            } else {
-                self.collided = self.world.drive(cmd.wheel_left, cmd.wheel_right);
-                on += 1;
-                if on >= self.time_limit {
-                    node = (node + 1) % self.nodes;
-                    on = 0;
-                }
-            }
+            self.explorer.advance(
+                &mut self.world,
+                self.nodes,
+                (cmd.wheel_left, cmd.wheel_right),
+            );
         }
         Ok(steps)
     }
@@ -181,10 +177,12 @@ impl SimRobot {
     pub fn run(&mut self, c: &mut Client, steps: usize) -> Result<usize, String> {
         let mut hits = 0;
         for _ in 0..steps {
-            let s = self.sense(None);
+            self.world.sense(&mut self.frame);
+            self.frame.collision = self.driver_collided || self.world.at_minimum_range(&self.frame);
+            let s = Self::message(&self.frame, self.world.time, None);
             let cmd = c.exchange(s)?;
-            self.collided = self.world.drive(cmd.wheel_left, cmd.wheel_right);
-            hits += usize::from(self.collided);
+            self.driver_collided = self.world.drive(cmd.wheel_left, cmd.wheel_right);
+            hits += usize::from(self.driver_collided);
         }
         Ok(hits)
     }
