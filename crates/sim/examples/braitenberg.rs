@@ -1,4 +1,5 @@
-//! Collisions and coverage of the hand-wired Braitenberg avoider over 10 starts:
+//! Collisions and coverage of the hand-wired Braitenberg avoider over 20
+//! starts, those of trials 1-20's evaluation at 80 training collisions:
 //! `cargo run --release -p operant-sim --example braitenberg [khepera|pioneer]`.
 use operant_sim::{Body, Scenario, braitenberg};
 fn main() {
@@ -10,10 +11,11 @@ fn main() {
             Scenario::builtin("khepera_cluttered").unwrap(),
         ),
     };
-    for seed in 1..=10u64 {
+    for trial in 1..=20u64 {
+        let seed = operant_sim::learning_curve::eval_seed(trial, 80);
         let e = braitenberg::evaluate(&body, &sc, 500, seed);
         println!(
-            "seed {seed}: collision steps {} cells {}",
+            "trial {trial}: collision steps {} cells {}",
             e.collision_steps, e.cells
         );
     }

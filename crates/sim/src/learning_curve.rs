@@ -173,12 +173,19 @@ pub fn path(
     out
 }
 
+/// The seed of trial `seed`'s evaluation after `collisions` training
+/// collisions (its start pose and noise), so other drivers can be evaluated
+/// from the same starts.
+pub fn eval_seed(seed: u64, collisions: usize) -> u64 {
+    seed.wrapping_mul(1_000_003).wrapping_add(collisions as u64)
+}
+
 /// One trial of the Fig 11 protocol from zero weights.
 pub fn trial(params: &Params, body: &Body, scenario: &Scenario, cfg: &Config, seed: u64) -> Trial {
     let (layout, wheels) = body.layout();
     let mut ctl = Controller::new(params.clone(), layout, wheels).expect("valid params");
     let mut world = World::new(body.clone(), scenario, seed);
-    let eval_seed = |k: usize| seed.wrapping_mul(1_000_003).wrapping_add(k as u64);
+    let eval_seed = |k: usize| eval_seed(seed, k);
     let mut evals = vec![evaluate(&ctl, body, scenario, cfg.eval_steps, eval_seed(0))];
     let time_limit = match cfg.node_time_limit {
         0 => node_time_limit(body),

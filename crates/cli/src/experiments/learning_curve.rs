@@ -77,8 +77,14 @@ pub fn run(ctx: &Ctx, robot: Robot) -> Report {
         ));
     }
     let cells0 = pts.first().map_or(0.0, |p| p.cells);
+    // The reference drives from the same starts as the trained robots' last
+    // evaluation.
+    let last_k = cfg.max_collisions - cfg.max_collisions % cfg.eval_every.max(1);
     let reference: Vec<operant_sim::learning_curve::Eval> = (0..cfg.trials as u64)
-        .map(|t| operant_sim::braitenberg::evaluate(&body, &scenario, cfg.eval_steps, cfg.seed + t))
+        .map(|t| {
+            let seed = operant_sim::learning_curve::eval_seed(cfg.seed + t, last_k);
+            operant_sim::braitenberg::evaluate(&body, &scenario, cfg.eval_steps, seed)
+        })
         .collect();
     let ref_cells = super::median(&reference.iter().map(|e| e.cells as f64).collect::<Vec<_>>());
     let ref_coll = super::median(
