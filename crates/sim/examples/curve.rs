@@ -3,7 +3,8 @@
 //! Environment: `SEED` (first seed, 1), `NODE_LIMIT` (steps per node, 0: 1 s),
 //! `FORCED` (training executes the node), `LIGHTS` (keep the Khepera's light
 //! CSs), `ALL` (every sensor of the body), `EXPLORE` (the links' explore
-//! protocol, `Config::explore`), `SUMMARY` (a one-line count of trials meeting the bars).
+//! protocol, `Config::explore`), `SUMMARY` (a one-line count of trials meeting the bars), `AT=K` (each
+//! trial's collision steps at K training collisions).
 use operant_sim::{Body, Scenario, fig12, learning_curve};
 fn main() {
     let robot = std::env::args().nth(1).unwrap_or_else(|| "khepera".into());
@@ -73,6 +74,19 @@ fn main() {
         .filter(|t| fig12::every_side_cs_selective(t.controller.state(), &h))
         .count();
     println!("selectivity {} all-side {all}/{}", sel.join(" "), tr.len());
+    if let Ok(k) = std::env::var("AT") {
+        // AT=K: each trial's collision steps per 500 at K training collisions.
+        let k: usize = k.parse().expect("AT=training collisions");
+        let at: Vec<String> = c
+            .trials
+            .iter()
+            .map(|t| {
+                t.get(k / cfg.eval_every)
+                    .map_or("-".into(), |e| e.collision_steps.to_string())
+            })
+            .collect();
+        println!("at {k}: {}", at.join(" "));
+    }
     if std::env::var("SUMMARY").is_ok() {
         let at = |k: usize| -> Vec<usize> {
             c.trials
