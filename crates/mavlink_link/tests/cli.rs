@@ -16,11 +16,16 @@ fn stderr(o: &Output) -> String {
     String::from_utf8_lossy(&o.stderr).into_owned()
 }
 
+/// Run with `args`, which must fail; its message.
+fn refused(args: &[&str]) -> String {
+    let o = run(args);
+    assert!(!o.status.success(), "{}", stderr(&o));
+    stderr(&o)
+}
+
 #[test]
 fn a_malformed_target_is_refused_with_its_expected_form() {
-    let o = run(&["udpin:127.0.0.1:0", "--target", "one"]);
-    assert!(!o.status.success());
-    let e = stderr(&o);
+    let e = refused(&["udpin:127.0.0.1:0", "--target", "one"]);
     assert!(
         e.contains("--target \"one\"") && e.contains("SYSTEM:COMPONENT"),
         "{e}"
@@ -33,10 +38,8 @@ fn a_signing_key_of_the_wrong_size_is_refused() {
     std::fs::create_dir_all(&dir).unwrap();
     let key = dir.join("short.key");
     std::fs::write(&key, "0123abcd\n").unwrap();
-    let o = run(&["udpin:127.0.0.1:0", "--signing-key", key.to_str().unwrap()]);
+    let e = refused(&["udpin:127.0.0.1:0", "--signing-key", key.to_str().unwrap()]);
     std::fs::remove_dir_all(&dir).ok();
-    assert!(!o.status.success());
-    let e = stderr(&o);
     assert!(
         e.contains("short.key") && e.contains("32 bytes or 64 hex digits"),
         "{e}"
@@ -56,7 +59,6 @@ fn no_vehicle_is_a_timeout_that_names_the_address_and_the_wait() {
 
 #[test]
 fn an_unknown_address_scheme_is_refused() {
-    let o = run(&["carrier-pigeon:coop", "--wait", "0.3"]);
-    assert!(!o.status.success());
-    assert!(stderr(&o).contains("carrier-pigeon:coop"), "{}", stderr(&o));
+    let e = refused(&["carrier-pigeon:coop", "--wait", "0.3"]);
+    assert!(e.contains("carrier-pigeon:coop"), "{e}");
 }

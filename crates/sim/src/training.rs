@@ -127,8 +127,7 @@ impl Explorer {
     /// The step's frame: the sensors, and a collision if the last drive hit
     /// something or a range sensor is at its minimum.
     pub fn sense(&mut self, world: &mut World) -> &SensorFrame {
-        world.sense(&mut self.frame);
-        self.frame.collision = self.collided || world.at_minimum_range(&self.frame);
+        sense(world, self.collided, &mut self.frame);
         &self.frame
     }
 
@@ -170,11 +169,29 @@ impl Driver {
         world: &mut World,
         target_angle: f64,
     ) -> (MotorCommand, bool) {
-        world.sense(&mut self.frame);
-        self.frame.collision = self.collided || world.at_minimum_range(&self.frame);
+        self.sense(world);
         self.frame.target_angle = target_angle;
         let cmd = ctl.step(&self.frame).expect("simulated frames are valid");
-        self.collided = world.drive(cmd.wheel_left, cmd.wheel_right);
-        (cmd, self.collided)
+        (cmd, self.drive(world, (cmd.wheel_left, cmd.wheel_right)))
     }
+
+    /// The step's frame (as `Explorer::sense`), for a controller elsewhere.
+    pub fn sense(&mut self, world: &mut World) -> &SensorFrame {
+        sense(world, self.collided, &mut self.frame);
+        &self.frame
+    }
+
+    /// Drive `wheels` (left, right) for one period; whether the robot is in
+    /// collision after the move.
+    pub fn drive(&mut self, world: &mut World, wheels: (f64, f64)) -> bool {
+        self.collided = world.drive(wheels.0, wheels.1);
+        self.collided
+    }
+}
+
+/// Read the sensors into `frame`, with a collision if the last drive hit
+/// something (`collided`) or a range sensor is at its minimum (section 3's UCS).
+fn sense(world: &mut World, collided: bool, frame: &mut SensorFrame) {
+    world.sense(frame);
+    frame.collision = collided || world.at_minimum_range(frame);
 }

@@ -6,7 +6,7 @@
 use crate::keys::Keys;
 use crate::messages::{Cmd, Sense};
 use crate::net::{Options, zenoh_config};
-use operant_sim::training::{Explorer, Protocol, diagonal_steps};
+use operant_sim::training::{Driver, Explorer, Protocol, diagonal_steps};
 use operant_sim::{Body, Scenario, World};
 use std::time::Duration;
 use zenoh::Wait;
@@ -118,8 +118,7 @@ pub struct SimRobot {
     /// The world.
     pub world: World,
     explorer: Explorer,
-    driver_collided: bool,
-    frame: operant_core::SensorFrame,
+    driver: Driver,
     nodes: usize,
 }
 
@@ -130,8 +129,7 @@ impl SimRobot {
         Self {
             world: World::new(body, scenario, seed),
             explorer,
-            driver_collided: false,
-            frame: Default::default(),
+            driver: Driver::default(),
             nodes,
         }
     }
@@ -177,12 +175,12 @@ impl SimRobot {
     pub fn run(&mut self, c: &mut Client, steps: usize) -> Result<usize, String> {
         let mut hits = 0;
         for _ in 0..steps {
-            self.world.sense(&mut self.frame);
-            self.frame.collision = self.driver_collided || self.world.at_minimum_range(&self.frame);
-            let s = Self::message(&self.frame, self.world.time, None);
+            let s = Self::message(self.driver.sense(&mut self.world), self.world.time, None);
             let cmd = c.exchange(s)?;
-            self.driver_collided = self.world.drive(cmd.wheel_left, cmd.wheel_right);
-            hits += usize::from(self.driver_collided);
+            hits += usize::from(
+                self.driver
+                    .drive(&mut self.world, (cmd.wheel_left, cmd.wheel_right)),
+            );
         }
         Ok(hits)
     }
