@@ -1,5 +1,5 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="2.0" modelName="OperantControllerPioneer" guid="{fb260631-3dbe-de76-75c0-e9ab215e9c5f}" description="Chang &amp; Gaudiano&apos;s conditioning network (eqs 1-11, fear and pleasure drives, hunger cycle): one cycle per doStep" generationTool="operant-fmu 0.1.0" variableNamingConvention="structured" numberOfEventIndicators="0">
+<fmiModelDescription fmiVersion="2.0" modelName="OperantControllerPioneer" guid="{31627adc-ff83-fc56-15c4-2ace675b179d}" description="Chang &amp; Gaudiano&apos;s conditioning network (eqs 1-11, fear and pleasure drives, hunger cycle): one cycle per doStep" generationTool="operant-fmu 0.1.0" variableNamingConvention="structured" numberOfEventIndicators="0">
   <CoSimulation modelIdentifier="OperantControllerPioneer" canHandleVariableCommunicationStepSize="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" canNotUseMemoryManagementFunctions="true" canBeInstantiatedOnlyOncePerProcess="false" providesDirectionalDerivative="false"/>
   <UnitDefinitions>
     <Unit name="m/s"/>
@@ -21,163 +21,169 @@
     <ScalarVariable name="a_w" valueReference="1" causality="parameter" variability="fixed" description="operant_core::Params field (see the crate docs)">
       <Real start="0.5"/>
     </ScalarVariable>
-    <ScalarVariable name="credit" valueReference="2" causality="parameter" variability="fixed" description="operant_core::Params field (see the crate docs)">
+    <ScalarVariable name="conditioned_gain" valueReference="2" causality="parameter" variability="fixed" description="operant_core::Params field (see the crate docs)">
+      <Real start="1.0"/>
+    </ScalarVariable>
+    <ScalarVariable name="credit" valueReference="3" causality="parameter" variability="fixed" description="operant_core::Params field (see the crate docs)">
       <String start="desired"/>
     </ScalarVariable>
-    <ScalarVariable name="hunger.dt" valueReference="3" causality="parameter" variability="fixed" description="operant_core::Params field (see the crate docs)">
+    <ScalarVariable name="hunger.dt" valueReference="4" causality="parameter" variability="fixed" description="operant_core::Params field (see the crate docs)">
       <Real start="1.0"/>
     </ScalarVariable>
-    <ScalarVariable name="hunger.eat_rate" valueReference="4" causality="parameter" variability="fixed" description="operant_core::Params field (see the crate docs)">
+    <ScalarVariable name="hunger.eat_rate" valueReference="5" causality="parameter" variability="fixed" description="operant_core::Params field (see the crate docs)">
       <Real start="1.0"/>
     </ScalarVariable>
-    <ScalarVariable name="hunger.food_depletion" valueReference="5" causality="parameter" variability="fixed" description="operant_core::Params field (see the crate docs)">
+    <ScalarVariable name="hunger.food_depletion" valueReference="6" causality="parameter" variability="fixed" description="operant_core::Params field (see the crate docs)">
       <Real start="0.01"/>
     </ScalarVariable>
-    <ScalarVariable name="hunger.food_level" valueReference="6" causality="parameter" variability="fixed" description="operant_core::Params field (see the crate docs)">
+    <ScalarVariable name="hunger.food_level" valueReference="7" causality="parameter" variability="fixed" description="operant_core::Params field (see the crate docs)">
       <Real start="0.8"/>
     </ScalarVariable>
-    <ScalarVariable name="hunger.food_recovery" valueReference="7" causality="parameter" variability="fixed" description="operant_core::Params field (see the crate docs)">
+    <ScalarVariable name="hunger.food_recovery" valueReference="8" causality="parameter" variability="fixed" description="operant_core::Params field (see the crate docs)">
       <Real start="0.006"/>
     </ScalarVariable>
-    <ScalarVariable name="hunger.food_tonic" valueReference="8" causality="parameter" variability="fixed" description="operant_core::Params field (see the crate docs)">
+    <ScalarVariable name="hunger.food_tonic" valueReference="9" causality="parameter" variability="fixed" description="operant_core::Params field (see the crate docs)">
       <Real start="0.5"/>
     </ScalarVariable>
-    <ScalarVariable name="hunger.hunger_depletion" valueReference="9" causality="parameter" variability="fixed" description="operant_core::Params field (see the crate docs)">
+    <ScalarVariable name="hunger.hunger_depletion" valueReference="10" causality="parameter" variability="fixed" description="operant_core::Params field (see the crate docs)">
       <Real start="0.005"/>
     </ScalarVariable>
-    <ScalarVariable name="hunger.hunger_need" valueReference="10" causality="parameter" variability="fixed" description="operant_core::Params field (see the crate docs)">
+    <ScalarVariable name="hunger.hunger_need" valueReference="11" causality="parameter" variability="fixed" description="operant_core::Params field (see the crate docs)">
       <Real start="0.05"/>
     </ScalarVariable>
-    <ScalarVariable name="hunger.hunger_recovery" valueReference="11" causality="parameter" variability="fixed" description="operant_core::Params field (see the crate docs)">
+    <ScalarVariable name="hunger.hunger_recovery" valueReference="12" causality="parameter" variability="fixed" description="operant_core::Params field (see the crate docs)">
       <Real start="0.005"/>
     </ScalarVariable>
-    <ScalarVariable name="hunger.hunger_tonic" valueReference="12" causality="parameter" variability="fixed" description="operant_core::Params field (see the crate docs)">
+    <ScalarVariable name="hunger.hunger_tonic" valueReference="13" causality="parameter" variability="fixed" description="operant_core::Params field (see the crate docs)">
       <Real start="0.5"/>
     </ScalarVariable>
-    <ScalarVariable name="hunger.satiety_gain" valueReference="13" causality="parameter" variability="fixed" description="operant_core::Params field (see the crate docs)">
+    <ScalarVariable name="hunger.satiety_gain" valueReference="14" causality="parameter" variability="fixed" description="operant_core::Params field (see the crate docs)">
       <Real start="4.0"/>
     </ScalarVariable>
-    <ScalarVariable name="hunger_cycle" valueReference="14" causality="parameter" variability="fixed" description="operant_core::Params field (see the crate docs)">
+    <ScalarVariable name="hunger_cycle" valueReference="15" causality="parameter" variability="fixed" description="operant_core::Params field (see the crate docs)">
       <Boolean start="false"/>
     </ScalarVariable>
-    <ScalarVariable name="l" valueReference="15" causality="parameter" variability="fixed" description="operant_core::Params field (see the crate docs)">
+    <ScalarVariable name="l" valueReference="16" causality="parameter" variability="fixed" description="operant_core::Params field (see the crate docs)">
       <Real start="0.999"/>
     </ScalarVariable>
-    <ScalarVariable name="m" valueReference="16" causality="parameter" variability="fixed" description="operant_core::Params field (see the crate docs)">
+    <ScalarVariable name="m" valueReference="17" causality="parameter" variability="fixed" description="operant_core::Params field (see the crate docs)">
       <Real start="0.2"/>
     </ScalarVariable>
-    <ScalarVariable name="map_learning" valueReference="17" causality="parameter" variability="fixed" description="operant_core::Params field (see the crate docs)">
+    <ScalarVariable name="map_learning" valueReference="18" causality="parameter" variability="fixed" description="operant_core::Params field (see the crate docs)">
       <String start="ucs_only"/>
     </ScalarVariable>
-    <ScalarVariable name="nodes" valueReference="18" causality="parameter" variability="fixed" description="operant_core::Params field (see the crate docs)">
+    <ScalarVariable name="nodes" valueReference="19" causality="parameter" variability="fixed" description="operant_core::Params field (see the crate docs)">
       <Integer start="7"/>
     </ScalarVariable>
-    <ScalarVariable name="p" valueReference="19" causality="parameter" variability="fixed" description="operant_core::Params field (see the crate docs)">
+    <ScalarVariable name="p" valueReference="20" causality="parameter" variability="fixed" description="operant_core::Params field (see the crate docs)">
       <Real start="0.2"/>
     </ScalarVariable>
-    <ScalarVariable name="reward_floor" valueReference="20" causality="parameter" variability="fixed" description="operant_core::Params field (see the crate docs)">
+    <ScalarVariable name="reward_floor" valueReference="21" causality="parameter" variability="fixed" description="operant_core::Params field (see the crate docs)">
       <Real start="0.0"/>
     </ScalarVariable>
-    <ScalarVariable name="reward_threshold" valueReference="21" causality="parameter" variability="fixed" description="operant_core::Params field (see the crate docs)">
+    <ScalarVariable name="reward_threshold" valueReference="22" causality="parameter" variability="fixed" description="operant_core::Params field (see the crate docs)">
       <Real start="0.02"/>
     </ScalarVariable>
-    <ScalarVariable name="sigma" valueReference="22" causality="parameter" variability="fixed" description="operant_core::Params field (see the crate docs)">
+    <ScalarVariable name="sigma" valueReference="23" causality="parameter" variability="fixed" description="operant_core::Params field (see the crate docs)">
       <Real start="20.0"/>
     </ScalarVariable>
-    <ScalarVariable name="stm_trace" valueReference="23" causality="parameter" variability="fixed" description="operant_core::Params field (see the crate docs)">
+    <ScalarVariable name="sigma_desired" valueReference="24" causality="parameter" variability="fixed" description="operant_core::Params field (see the crate docs)">
+      <Real start="0.0"/>
+    </ScalarVariable>
+    <ScalarVariable name="stm_trace" valueReference="25" causality="parameter" variability="fixed" description="operant_core::Params field (see the crate docs)">
       <Real start="0.8"/>
     </ScalarVariable>
-    <ScalarVariable name="t_y" valueReference="24" causality="parameter" variability="fixed" description="operant_core::Params field (see the crate docs)">
+    <ScalarVariable name="t_y" valueReference="26" causality="parameter" variability="fixed" description="operant_core::Params field (see the crate docs)">
       <Real start="0.02"/>
     </ScalarVariable>
-    <ScalarVariable name="target_gain" valueReference="25" causality="parameter" variability="fixed" description="operant_core::Params field (see the crate docs)">
+    <ScalarVariable name="target_gain" valueReference="27" causality="parameter" variability="fixed" description="operant_core::Params field (see the crate docs)">
       <Real start="1.0"/>
     </ScalarVariable>
-    <ScalarVariable name="trace_freeze_on_collision" valueReference="26" causality="parameter" variability="fixed" description="operant_core::Params field (see the crate docs)">
+    <ScalarVariable name="trace_freeze_on_collision" valueReference="28" causality="parameter" variability="fixed" description="operant_core::Params field (see the crate docs)">
       <Boolean start="true"/>
     </ScalarVariable>
-    <ScalarVariable name="trace_role" valueReference="27" causality="parameter" variability="fixed" description="operant_core::Params field (see the crate docs)">
+    <ScalarVariable name="trace_role" valueReference="29" causality="parameter" variability="fixed" description="operant_core::Params field (see the crate docs)">
       <String start="all"/>
     </ScalarVariable>
-    <ScalarVariable name="ucs_onset_only" valueReference="28" causality="parameter" variability="fixed" description="operant_core::Params field (see the crate docs)">
+    <ScalarVariable name="ucs_onset_only" valueReference="30" causality="parameter" variability="fixed" description="operant_core::Params field (see the crate docs)">
       <Boolean start="true"/>
     </ScalarVariable>
-    <ScalarVariable name="w_m" valueReference="29" causality="parameter" variability="fixed" description="operant_core::Params field (see the crate docs)">
+    <ScalarVariable name="w_m" valueReference="31" causality="parameter" variability="fixed" description="operant_core::Params field (see the crate docs)">
       <Real start="8.0"/>
     </ScalarVariable>
-    <ScalarVariable name="learning" valueReference="30" causality="parameter" variability="tunable" description="learning on (false: evaluation mode, weights untouched)">
+    <ScalarVariable name="learning" valueReference="32" causality="parameter" variability="tunable" description="learning on (false: evaluation mode, weights untouched)">
       <Boolean start="true"/>
     </ScalarVariable>
-    <ScalarVariable name="proximity[1]" valueReference="31" causality="input" variability="continuous" description="range reading, smaller = closer">
+    <ScalarVariable name="proximity[1]" valueReference="33" causality="input" variability="continuous" description="range reading, smaller = closer">
       <Real start="500.0" unit="mm" min="0.0"/>
     </ScalarVariable>
-    <ScalarVariable name="proximity[2]" valueReference="32" causality="input" variability="continuous" description="range reading, smaller = closer">
+    <ScalarVariable name="proximity[2]" valueReference="34" causality="input" variability="continuous" description="range reading, smaller = closer">
       <Real start="500.0" unit="mm" min="0.0"/>
     </ScalarVariable>
-    <ScalarVariable name="proximity[3]" valueReference="33" causality="input" variability="continuous" description="range reading, smaller = closer">
+    <ScalarVariable name="proximity[3]" valueReference="35" causality="input" variability="continuous" description="range reading, smaller = closer">
       <Real start="500.0" unit="mm" min="0.0"/>
     </ScalarVariable>
-    <ScalarVariable name="proximity[4]" valueReference="34" causality="input" variability="continuous" description="range reading, smaller = closer">
+    <ScalarVariable name="proximity[4]" valueReference="36" causality="input" variability="continuous" description="range reading, smaller = closer">
       <Real start="500.0" unit="mm" min="0.0"/>
     </ScalarVariable>
-    <ScalarVariable name="proximity[5]" valueReference="35" causality="input" variability="continuous" description="range reading, smaller = closer">
+    <ScalarVariable name="proximity[5]" valueReference="37" causality="input" variability="continuous" description="range reading, smaller = closer">
       <Real start="500.0" unit="mm" min="0.0"/>
     </ScalarVariable>
-    <ScalarVariable name="proximity[6]" valueReference="36" causality="input" variability="continuous" description="range reading, smaller = closer">
+    <ScalarVariable name="proximity[6]" valueReference="38" causality="input" variability="continuous" description="range reading, smaller = closer">
       <Real start="500.0" unit="mm" min="0.0"/>
     </ScalarVariable>
-    <ScalarVariable name="proximity[7]" valueReference="37" causality="input" variability="continuous" description="range reading, smaller = closer">
+    <ScalarVariable name="proximity[7]" valueReference="39" causality="input" variability="continuous" description="range reading, smaller = closer">
       <Real start="500.0" unit="mm" min="0.0"/>
     </ScalarVariable>
-    <ScalarVariable name="collision" valueReference="38" causality="input" variability="discrete" description="the UCS: bump, minimum range or stalled wheels">
+    <ScalarVariable name="collision" valueReference="40" causality="input" variability="discrete" description="the UCS: bump, minimum range or stalled wheels">
       <Boolean start="false"/>
     </ScalarVariable>
-    <ScalarVariable name="target_angle" valueReference="39" causality="input" variability="continuous" description="heading error to a target, counter-clockwise positive (0 = straight on)">
+    <ScalarVariable name="target_angle" valueReference="41" causality="input" variability="continuous" description="heading error to a target, counter-clockwise positive (0 = straight on)">
       <Real start="0.0" unit="rad" min="-3.141592653589793" max="3.141592653589793"/>
     </ScalarVariable>
-    <ScalarVariable name="explore_node" valueReference="40" causality="input" variability="discrete" description="section 5 training: node k turned on (desired and executed); -1 = off">
+    <ScalarVariable name="explore_node" valueReference="42" causality="input" variability="discrete" description="section 5 training: node k turned on (desired and executed); -1 = off">
       <Integer start="-1" min="-1" max="2147483647"/>
     </ScalarVariable>
-    <ScalarVariable name="omega" valueReference="41" causality="output" variability="continuous" description="angular velocity of the winning node (eq 10), counter-clockwise positive" initial="calculated">
+    <ScalarVariable name="omega" valueReference="43" causality="output" variability="continuous" description="angular velocity of the winning node (eq 10), counter-clockwise positive" initial="calculated">
       <Real unit="rad/s"/>
     </ScalarVariable>
-    <ScalarVariable name="wheel_left" valueReference="42" causality="output" variability="continuous" description="left wheel speed" initial="calculated">
+    <ScalarVariable name="wheel_left" valueReference="44" causality="output" variability="continuous" description="left wheel speed" initial="calculated">
       <Real unit="m/s"/>
     </ScalarVariable>
-    <ScalarVariable name="wheel_right" valueReference="43" causality="output" variability="continuous" description="right wheel speed" initial="calculated">
+    <ScalarVariable name="wheel_right" valueReference="45" causality="output" variability="continuous" description="right wheel speed" initial="calculated">
       <Real unit="m/s"/>
     </ScalarVariable>
-    <ScalarVariable name="winner" valueReference="44" causality="output" variability="discrete" description="J, the winning angular-map node (0 = fastest right turn)" initial="calculated">
+    <ScalarVariable name="winner" valueReference="46" causality="output" variability="discrete" description="J, the winning angular-map node (0 = fastest right turn)" initial="calculated">
       <Integer/>
     </ScalarVariable>
-    <ScalarVariable name="fear" valueReference="45" causality="output" variability="continuous" description="fear drive activation y (eq 2)" initial="calculated">
+    <ScalarVariable name="fear" valueReference="47" causality="output" variability="continuous" description="fear drive activation y (eq 2)" initial="calculated">
       <Real/>
     </ScalarVariable>
-    <ScalarVariable name="pleasure" valueReference="46" causality="output" variability="continuous" description="pleasure drive activation y (eq 2)" initial="calculated">
+    <ScalarVariable name="pleasure" valueReference="48" causality="output" variability="continuous" description="pleasure drive activation y (eq 2)" initial="calculated">
       <Real/>
     </ScalarVariable>
-    <ScalarVariable name="hunger" valueReference="47" causality="output" variability="continuous" description="hunger signal (section 4.3; 1 when the cycle is off)" initial="calculated">
+    <ScalarVariable name="hunger" valueReference="49" causality="output" variability="continuous" description="hunger signal (section 4.3; 1 when the cycle is off)" initial="calculated">
       <Real/>
     </ScalarVariable>
   </ModelVariables>
   <ModelStructure>
     <Outputs>
-      <Unknown index="42"/>
-      <Unknown index="43"/>
       <Unknown index="44"/>
       <Unknown index="45"/>
       <Unknown index="46"/>
       <Unknown index="47"/>
       <Unknown index="48"/>
+      <Unknown index="49"/>
+      <Unknown index="50"/>
     </Outputs>
     <InitialUnknowns>
-      <Unknown index="42"/>
-      <Unknown index="43"/>
       <Unknown index="44"/>
       <Unknown index="45"/>
       <Unknown index="46"/>
       <Unknown index="47"/>
       <Unknown index="48"/>
+      <Unknown index="49"/>
+      <Unknown index="50"/>
     </InitialUnknowns>
   </ModelStructure>
 </fmiModelDescription>

@@ -69,6 +69,27 @@ fn fig11_pioneer_learns_by_60() {
     );
 }
 
+#[test]
+fn fig13_khepera_wander_preset_covers_the_arena_without_collisions() {
+    let file =
+        std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("../../params/khepera_wander.toml");
+    let from_file = operant::load_params(&file).expect("the shipped preset loads");
+    assert_eq!(Some(from_file), experiments::wander::params());
+    let last = |v: Value| v["points"].as_array().unwrap().last().unwrap().clone();
+    let wander = last(one("wander", &ctx(5, vec![Robot::Khepera])));
+    let spin = last(one("learning-curve", &ctx(5, vec![Robot::Khepera])));
+    assert_eq!(wander["training_collisions"], 80);
+    assert!(
+        f(&wander["median"]) <= 10.0,
+        "collision steps per 500: {wander}"
+    );
+    let (cells, spin) = (f(&wander["cells"]), f(&spin["cells"]));
+    assert!(
+        cells >= 10.0 && cells >= 4.0 * spin,
+        "the preset wanders: {cells} cells against the defaults' {spin}"
+    );
+}
+
 /// Fig 12: the CSs on each side, together, inhibit the turns toward that side
 /// more than the turns away from it (left CSs: counter-clockwise nodes, above
 /// the centre), recomputed here from the mean weights.

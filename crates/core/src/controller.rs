@@ -47,6 +47,8 @@ pub struct Controller {
     wheels: Wheels,
     geometry: MapGeometry,
     kernel: GaussianKernel,
+    /// Eq 9's excitatory Gaussian when `sigma_desired` sets its own width.
+    kernel_desired: Option<GaussianKernel>,
     /// Each CS's (gain, offset): I = clamp(offset + gain * reading, 0, 1).
     affine: Vec<(f64, f64)>,
     state: State,
@@ -57,6 +59,10 @@ pub struct Controller {
     x: Vec<f64>,
     xl: Vec<f64>,
     gx: Vec<f64>,
+    /// Eq 9's excitatory Gaussian (with `sigma_desired`).
+    gx_desired: Vec<f64>,
+    /// x2 times `conditioned_gain`.
+    x2: Vec<f64>,
     gx_key: Option<u64>,
     /// G, argmax of the cached gx.
     g: usize,
@@ -118,6 +124,8 @@ impl Controller {
             w_m: params.w_m,
         };
         let kernel = GaussianKernel::new(params.sigma);
+        let kernel_desired = (params.sigma_desired > 0.0 && params.sigma_desired != params.sigma)
+            .then(|| GaussianKernel::new(params.sigma_desired));
         let affine = layout
             .proximity
             .iter()
@@ -130,6 +138,9 @@ impl Controller {
             wheels,
             geometry,
             kernel,
+            kernel_desired,
+            gx_desired: vec![0.0; n],
+            x2: vec![0.0; cs],
             affine,
             state,
             learning: true,
@@ -290,6 +301,9 @@ impl Controller {
             .eq6_node_scaled(p.target_gain * target_angle, self.eq6_scale);
         if self.gx_key != Some(n_d.to_bits()) {
             self.g = self.kernel.map(n_d, &mut self.gx);
+            if let Some(k) = &self.kernel_desired {
+                k.map(n_d, &mut self.gx_desired);
+            }
             self.gx_key = Some(n_d.to_bits());
         }
         let g = self.g;
@@ -384,7 +398,25 @@ impl Controller {
         match &zm {
             // Eq 3 with f(y) = 1 for the winner: x2 = x1, so x1 is used as is
             // (the loser's x2 is 0 and its population adds nothing).
-            Some(zm) => eq::eq9_map(&self.gx, &self.x, zm.as_slice(), &mut self.xm),
+            // A `conditioned_gain` other than 1 scales x2 (eq 9's conditioned
+            // component); a `sigma_desired` gives the excitatory one its own width.
+            Some(zm) => {
+                let excitatory = if self.kernel_desired.is_some() {
+                    &self.gx_desired
+                } else {
+                    &self.gx
+                };
+                let x2 = if p.conditioned_gain == 1.0 {
+                    &self.x
+                } else {
+                    for (o, &v) in self.x2.iter_mut().zip(&self.x) {
+                        *o = v * p.conditioned_gain;
+                    }
+                    &self.x2
+                };
+                eq::eq9_map(excitatory, x2, zm.as_slice(), &mut self.xm)
+            }
+            None if self.kernel_desired.is_some() => self.xm.copy_from_slice(&self.gx_desired),
             None => self.xm.copy_from_slice(&self.gx),
         }
         // Eq 10: the winning node's angular velocity.

@@ -113,6 +113,14 @@ pub struct Params {
     /// sigma of the map's Gaussian (eq 8), in nodes. Prototype: 20, broad
     /// against the node spacing, so that the learned inhibition picks the node.
     pub sigma: f64,
+    /// sigma of eq 9's excitatory component alone (eq 8 centred on the desired
+    /// node n_d), in nodes; 0 (the default) uses `sigma`, as printed. Narrow
+    /// (about 2) with a large `conditioned_gain`: a faint obstacle bends the
+    /// path a little and a near one turns the robot hard (Fig 13; README).
+    pub sigma_desired: f64,
+    /// Gain of eq 9's conditioned component (sum_i x2_i zm_ij) against the
+    /// excitatory Gaussian's height 1; 1 (the default) is eq 9 as printed.
+    pub conditioned_gain: f64,
     /// a_w, slope of the map's sigmoid (eqs 6, 10).
     pub a_w: f64,
     /// w_m, the maximum angular velocity constant (eqs 6, 10), rad/s. The outer
@@ -176,6 +184,8 @@ impl Default for Params {
         Self {
             nodes: 7,
             sigma: 20.0,
+            sigma_desired: 0.0,
+            conditioned_gain: 1.0,
             a_w: 0.5,
             w_m: 8.0,
             a: 1.0,
@@ -232,6 +242,18 @@ impl Params {
             "must be 2..=4096",
         )?;
         check("sigma", self.sigma, self.sigma > 0.0, "must be > 0")?;
+        check(
+            "sigma_desired",
+            self.sigma_desired,
+            self.sigma_desired >= 0.0,
+            "must be >= 0 (0: sigma)",
+        )?;
+        check(
+            "conditioned_gain",
+            self.conditioned_gain,
+            self.conditioned_gain > 0.0,
+            "must be > 0",
+        )?;
         check("a_w", self.a_w, self.a_w > 0.0, "must be > 0")?;
         check("w_m", self.w_m, self.w_m > 0.0, "must be > 0")?;
         check("a", self.a, self.a >= 0.0, "must be >= 0")?;

@@ -265,6 +265,18 @@ fn bad_params_and_layouts_are_refused() {
         ..Params::default()
     };
     assert!(bad.validate().is_err());
+    for bad in [
+        Params {
+            sigma_desired: -1.0,
+            ..Params::default()
+        },
+        Params {
+            conditioned_gain: 0.0,
+            ..Params::default()
+        },
+    ] {
+        assert!(bad.validate().is_err());
+    }
     let layout = SensorLayout {
         proximity: vec![Polarity::Range { max: 0.0 }],
         light: vec![],
@@ -297,4 +309,72 @@ fn same_inputs_give_bit_identical_runs() {
                 && x.fear.to_bits() == y.fear.to_bits()
                 && x.winner == y.winner)
     );
+}
+
+/// The Fig 13 preset's eq 9 (`params/khepera_wander.toml`, README "Fig 13 on
+/// the Khepera"): a narrow excitatory Gaussian and a strong conditioned gain.
+fn wander() -> Params {
+    Params {
+        sigma: 5.0,
+        sigma_desired: 2.5,
+        conditioned_gain: 200.0,
+        a: 1.5,
+        w_m: 7.5,
+        m: 0.03,
+        t_y: 0.05,
+        stm_trace: 0.5,
+        trace_role: operant_core::TraceRole::Learning,
+        ..Params::default()
+    }
+}
+
+/// `pattern` scaled by `k`.
+fn scaled(pattern: [f64; 8], k: f64) -> [f64; 8] {
+    pattern.map(|v| v * k)
+}
+
+#[test]
+fn eq9_narrow_desired_gaussian_keeps_straight_on_a_faint_fear_and_turns_on_a_near_one() {
+    // (fear, omega) for the obstacle at a tenth of its strength and at full.
+    let responses = |params: Params| {
+        let mut c = khepera(params);
+        punish(&mut c, RIGHT, 1, 8);
+        c.set_learning(false);
+        let faint = settle(&mut c, scaled(RIGHT, 0.1));
+        let near = settle(&mut c, RIGHT);
+        ((faint.fear, faint.omega), (near.fear, near.omega))
+    };
+    let ((fear, faint), (_, near)) = responses(wander());
+    assert!(fear > 0.0, "the faint obstacle fires fear: {fear}");
+    assert_eq!(
+        faint, 0.0,
+        "but the excitatory Gaussian keeps the robot straight"
+    );
+    assert!(near > 0.0, "the near one turns it left, away: {near}");
+    // The printed eq 9 with the defaults' flat Gaussian: the faint fear turns too.
+    let ((fear, faint), _) = responses(Params::default());
+    assert!(fear > 0.0 && faint > 0.0, "{fear} {faint}");
+}
+
+#[test]
+fn sigma_desired_at_sigma_and_unit_gain_are_eq9_as_printed() {
+    let run = |params: Params| {
+        let mut c = khepera(params);
+        let mut g = Xorshift(11);
+        (0..3000)
+            .map(|t| c.step(&g.khepera_frame(t)).unwrap())
+            .map(|m| (m.omega.to_bits(), m.fear.to_bits(), m.winner))
+            .collect::<Vec<_>>()
+    };
+    let same = Params {
+        sigma_desired: Params::default().sigma,
+        conditioned_gain: 1.0,
+        ..Params::default()
+    };
+    assert_eq!(run(Params::default()), run(same));
+    let other = Params {
+        conditioned_gain: 0.01,
+        ..Params::default()
+    };
+    assert_ne!(run(Params::default()), run(other), "the gain reaches eq 9");
 }

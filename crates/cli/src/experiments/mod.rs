@@ -6,6 +6,7 @@ pub mod learning_curve;
 pub mod multi_drive;
 pub mod sweep;
 pub mod target;
+pub mod wander;
 pub mod weights;
 
 use crate::report::Report;
@@ -13,8 +14,9 @@ use operant_core::Params;
 use operant_sim::{Body, Scenario};
 
 /// The experiments, in the order `reproduce` runs them.
-pub const NAMES: [&str; 7] = [
+pub const NAMES: [&str; 8] = [
     "learning-curve",
+    "wander",
     "weights",
     "approach",
     "multi-drive",
@@ -124,6 +126,7 @@ pub fn run(name: &str, ctx: &Ctx) -> Result<Vec<Report>, String> {
             .iter()
             .map(|&r| learning_curve::run(ctx, r))
             .collect()),
+        "wander" => Ok(vec![wander::run(ctx)]),
         "weights" => Ok(ctx.robots.iter().map(|&r| weights::run(ctx, r)).collect()),
         "approach" => Ok(vec![approach::run(ctx)]),
         "multi-drive" => Ok(vec![multi_drive::run(ctx)]),

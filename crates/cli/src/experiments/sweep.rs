@@ -74,6 +74,12 @@ pub fn variants(base: &Params) -> Vec<Variant> {
     out.push(v("nodes=11 (the paper's N)", &|p| p.nodes = 11));
     out.push(v("sigma=5", &|p| p.sigma = 5.0));
     out.push(v("w_m=3", &|p| p.w_m = 3.0));
+    if let Some(wander) = super::wander::params() {
+        // Eq 9's two options and the trace as Fig 13's preset sets them.
+        let mut w = v("the wander preset (params/khepera_wander.toml)", &|_| {});
+        w.params = wander;
+        out.push(w);
+    }
     let mut forced = v("training executes the node (forced)", &|_| {});
     forced.forced = true;
     out.push(forced);
