@@ -78,13 +78,14 @@ fn reproduce_writes_a_report_that_shows_every_figure() {
         assert!(!name.contains(".tmp"), "temporary file left: {name}");
     }
     assert_eq!(
-        pngs, 15,
-        "figures: Fig 11, 13 and 12 x2, drive x2, approach x2, multi-drive, hunger x2, target, sweep"
+        pngs, 17,
+        "figures: Fig 11, 13 and 12 x2, drive x2, the wander preset's Fig 11 and 13, approach x2, multi-drive, hunger x2, target, sweep"
     );
     assert!(out.join("sweep.csv").exists());
     for exp in [
         "Fig 11",
         "Fig 12",
+        "Fig 13 on the Khepera",
         "Fig 9",
         "Figs 5, 15",
         "section 4.2",
