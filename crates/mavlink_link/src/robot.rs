@@ -51,7 +51,8 @@ pub struct Config {
     pub heartbeat_timeout: f64,
     /// Seconds a read waits for every CS to report again.
     pub sensor_wait: f64,
-    /// Seconds without any reading of a CS that fail the link.
+    /// Seconds without any reading of a CS that fail the link; a CS not heard
+    /// yet (at start, after discovery) gets this long before a read fails.
     pub sensor_timeout: f64,
     /// Our system and component ids.
     pub ours: (u8, u8),
@@ -415,7 +416,9 @@ impl Robot for Rover {
                 break;
             }
             let waited = start.elapsed().as_secs_f64();
-            let lost = self.vehicle.oldest(self.now()) >= self.cfg.sensor_timeout;
+            // A CS heard and then silent for the timeout is lost at once; one
+            // not heard yet gets the whole timeout of this read.
+            let lost = self.vehicle.silent_for(self.now()) >= self.cfg.sensor_timeout;
             if self.vehicle.complete() && waited >= self.cfg.sensor_wait && !lost {
                 break; // use the latest, a little stale
             }

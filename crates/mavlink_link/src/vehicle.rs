@@ -188,11 +188,14 @@ impl Vehicle {
         self.fresh.iter().all(|&f| f)
     }
 
-    /// Seconds since the oldest CS's last reading (infinite if one never came).
-    pub fn oldest(&self, now: f64) -> f64 {
+    /// Seconds since the last reading of the CS silent longest, among those
+    /// heard at all (0 if none was): a CS not heard yet is still starting, as
+    /// after `set_ranges` or while the requested message rate takes effect.
+    pub fn silent_for(&self, now: f64) -> f64 {
         self.values
             .iter()
-            .map(|v| v.map_or(f64::INFINITY, |(_, t)| now - t))
+            .flatten()
+            .map(|&(_, t)| now - t)
             .fold(0.0, f64::max)
     }
 
@@ -315,6 +318,30 @@ mod tests {
         v.take(9.0, &mut out);
         assert_eq!(out, [5.0, 1.5], "clamped to max_distance; cm to m");
         assert!(!v.all_fresh() && v.complete());
+        assert_eq!(v.silent_for(2.5), 2.5);
+    }
+
+    #[test]
+    fn a_cs_not_heard_yet_is_not_silent() {
+        let key = |id| RangeKey { id, orientation: 0 };
+        let mut v = Vehicle::new(Ranges::Distance(vec![key(0), key(1)]), None);
+        assert_eq!(
+            v.silent_for(100.0),
+            0.0,
+            "nothing heard: starting, not lost"
+        );
+        v.on_message(
+            &h(1, 1),
+            &ds(0, MavSensorOrientation::MAV_SENSOR_ROTATION_NONE, 150),
+            1.0,
+        );
+        assert_eq!(v.silent_for(1.25), 0.25, "the unheard CS adds nothing");
+        v.set_ranges(Ranges::Distance(vec![key(0), key(1), key(2)]));
+        assert_eq!(
+            v.silent_for(9.0),
+            0.0,
+            "new CSs after discovery start afresh"
+        );
     }
 
     #[test]
