@@ -395,17 +395,17 @@ impl Controller {
             Some(Drive::Pleasure) => Some(&mut st.zm_pleasure),
             None => None,
         };
+        // Eq 9's excitatory component: its own width with `sigma_desired`.
+        let excitatory = if self.kernel_desired.is_some() {
+            &self.gx_desired
+        } else {
+            &self.gx
+        };
         match &zm {
             // Eq 3 with f(y) = 1 for the winner: x2 = x1, so x1 is used as is
-            // (the loser's x2 is 0 and its population adds nothing).
-            // A `conditioned_gain` other than 1 scales x2 (eq 9's conditioned
-            // component); a `sigma_desired` gives the excitatory one its own width.
+            // (the loser's x2 is 0 and its population adds nothing), scaled
+            // by a `conditioned_gain` other than 1.
             Some(zm) => {
-                let excitatory = if self.kernel_desired.is_some() {
-                    &self.gx_desired
-                } else {
-                    &self.gx
-                };
                 let x2 = if p.conditioned_gain == 1.0 {
                     &self.x
                 } else {
@@ -416,8 +416,7 @@ impl Controller {
                 };
                 eq::eq9_map(excitatory, x2, zm.as_slice(), &mut self.xm)
             }
-            None if self.kernel_desired.is_some() => self.xm.copy_from_slice(&self.gx_desired),
-            None => self.xm.copy_from_slice(&self.gx),
+            None => self.xm.copy_from_slice(excitatory),
         }
         // Eq 10: the winning node's angular velocity.
         let j = eq::argmax(&self.xm);
