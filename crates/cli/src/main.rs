@@ -59,7 +59,7 @@ enum Command {
     },
     /// Run one experiment.
     Experiment {
-        /// learning-curve, weights, approach, multi-drive, hunger, target or sweep.
+        /// learning-curve, wander, weights, approach, multi-drive, hunger, target or sweep.
         #[arg(value_parser = clap::builder::PossibleValuesParser::new(NAMES))]
         name: String,
         /// Robot for learning-curve and weights.
