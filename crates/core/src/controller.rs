@@ -290,6 +290,28 @@ impl Controller {
         Ok(cmd)
     }
 
+    /// One cycle of section 5's training protocol with node `node` "turned
+    /// on" as the desired node only: its target angle replaces the frame's
+    /// and the map steers (eq 7 credits G, the desired node, as printed).
+    pub fn step_toward_node(
+        &mut self,
+        frame: &SensorFrame,
+        node: usize,
+    ) -> Result<MotorCommand, Error> {
+        let nodes = self.params.nodes;
+        if node >= nodes {
+            return Err(Error::Node { node, nodes });
+        }
+        self.cycle(frame, self.target_angle_for_node(node))
+    }
+
+    /// A frame the controller does not act on (the training protocol's
+    /// get-free manoeuvre): only its contact state is kept, so that the next
+    /// collision UCS (eq 2) is an onset after it.
+    pub fn observe_contact(&mut self, collision: bool) {
+        self.state.last_collision = collision;
+    }
+
     fn cycle(&mut self, frame: &SensorFrame, target_angle: f64) -> Result<MotorCommand, Error> {
         self.check_frame(frame)?;
         let p = &self.params;

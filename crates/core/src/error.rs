@@ -46,6 +46,9 @@ pub enum Error {
         /// Nodes in the map.
         nodes: usize,
     },
+    /// The training protocol cannot run with these settings or this robot.
+    #[error("training: {0}")]
+    Training(String),
     /// A saved state does not fit this controller or this version of the format.
     #[error("state: {0}")]
     State(String),

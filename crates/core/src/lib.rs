@@ -37,6 +37,7 @@ mod frame;
 mod layout;
 mod params;
 mod state;
+pub mod training;
 
 pub use controller::{Controller, Diagnostics, Drive};
 pub use dipole::{GatedDipole, HungerCycle};
@@ -45,3 +46,4 @@ pub use frame::{MotorCommand, SensorFrame, heading_error};
 pub use layout::{Polarity, SensorLayout, Wheels};
 pub use params::{Credit, HungerParams, MapLearning, Params, TraceRole};
 pub use state::{SNAPSHOT_FORMAT, STATE_VERSION, Snapshot, State};
+pub use training::{Manoeuvre, Order, Phase, TrainCounts, TrainStep, Trainer, TrainingConfig};

@@ -13,9 +13,9 @@
 //! learning off runs `eval_steps` steps from a new random start with no
 //! target, and the steps spent in collision are counted, with the area covered.
 
-use crate::training::{Driver, Explorer, Protocol, diagonal_steps, node_time_limit};
+use crate::training::{Driver, Explorer, Manoeuvre, Order, diagonal_steps, node_time_limit};
 use crate::{Body, Scenario, World};
-use operant_core::{Controller, Params};
+use operant_core::{Controller, Params, TrainCounts};
 use serde::Serialize;
 
 /// How to run the protocol.
@@ -38,7 +38,9 @@ pub struct Config {
     /// desired node and lets the map steer (false, the default).
     pub forced: bool,
     /// The order of nodes (`Brief` by default).
-    pub protocol: Protocol,
+    pub protocol: Order,
+    /// The get-free manoeuvre (`Sensed` by default).
+    pub manoeuvre: Manoeuvre,
 }
 
 impl Config {
@@ -48,7 +50,7 @@ impl Config {
     pub fn explore(self, body: &Body, scenario: &Scenario) -> Self {
         Self {
             forced: true,
-            protocol: Protocol::Explore,
+            protocol: Order::Explore,
             node_time_limit: diagonal_steps(body, scenario),
             ..self
         }
@@ -65,7 +67,8 @@ impl Default for Config {
             node_time_limit: 0,
             seed: 1,
             forced: false,
-            protocol: Protocol::Brief,
+            protocol: Order::Brief,
+            manoeuvre: Manoeuvre::Sensed,
         }
     }
 }
@@ -119,6 +122,8 @@ pub struct Trial {
     pub controller: Controller,
     /// Training stopped at the step guard before `max_collisions`.
     pub stalled: bool,
+    /// The protocol's counts: training cycles, manoeuvre cycles and contacts.
+    pub counts: TrainCounts,
 }
 
 /// Run `ctl` with learning off for `steps` steps from a random start (no target).
@@ -191,7 +196,15 @@ pub fn trial(params: &Params, body: &Body, scenario: &Scenario, cfg: &Config, se
         0 => node_time_limit(body),
         n => n,
     };
-    let mut explorer = Explorer::new(time_limit, cfg.forced, cfg.protocol);
+    let tc = crate::training::config(
+        body,
+        cfg.protocol,
+        time_limit,
+        cfg.forced,
+        cfg.manoeuvre,
+        seed,
+    );
+    let mut explorer = Explorer::new(&ctl, body, tc).expect("the bodies' layouts train");
     let mut collisions = 0usize;
     for _ in 0..STEP_GUARD {
         if collisions >= cfg.max_collisions {
@@ -214,6 +227,7 @@ pub fn trial(params: &Params, body: &Body, scenario: &Scenario, cfg: &Config, se
         evals,
         controller: ctl,
         stalled: collisions < cfg.max_collisions,
+        counts: explorer.trainer.counts(),
     }
 }
 

@@ -1,29 +1,15 @@
-//! The training protocol of section 5, shared by every experiment: each
-//! angular-map node is turned on in turn until a collision event or a time
-//! limit; after a collision the robot gets free (back off, turn in place).
-//! Two orders (`Protocol`): `Brief`, the Fig 11 and 12 experiments', and
-//! `Explore`, what the links' `explore` and the FMU and zenoh front doors do.
+//! Section 5's training protocol in the simulator: core's [`Trainer`] (the
+//! one implementation every door runs) driving a `World` through its
+//! physics, one control period per step, the get-free manoeuvre included.
 
 use crate::{Body, Scenario, World};
-use operant_core::{Controller, MotorCommand, SensorFrame};
-use serde::Serialize;
+use operant_core::{Controller, MotorCommand, Phase, SensorFrame, Trainer, TrainingConfig};
 
-/// How the explorer goes from node to node.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
-#[serde(rename_all = "snake_case")]
-pub enum Protocol {
-    /// Back and forth across the map (0, 1, ..., N-1, N-2, ..., 1, 0, 1, ...),
-    /// and a turn in place to a fresh heading after a node's time limit: no
-    /// node always follows one turning the other way, so the mean weights
-    /// take no left-right lean from the order.
-    Brief,
-    /// Round the map one way (0, 1, ..., N-1, 0, ...), each node starting
-    /// where the last one left the robot.
-    Explore,
-}
+pub use operant_core::training::{Manoeuvre, Order};
 
-/// Steps to cross the arena's diagonal at cruise speed: the default time limit
-/// per node, so that an outer node circling in free space still hands over.
+/// Steps to cross the arena's diagonal at cruise speed: the time per node of
+/// the explore order, so that an outer node circling in free space still
+/// hands over.
 pub fn diagonal_steps(body: &Body, scenario: &Scenario) -> usize {
     (scenario.width.hypot(scenario.height) / (body.cruise_speed * body.dt)).ceil() as usize
 }
@@ -41,119 +27,108 @@ pub fn node_time_limit(body: &Body) -> usize {
     ((NODE_TIME_S / body.dt).ceil() as usize).max(1)
 }
 
+/// The protocol for `body`: `order`, `steps` control periods per node, the
+/// node `executed` or only desired, `manoeuvre`, the body's rear-facing
+/// proximity CSs (more than 90 degrees off its heading), and the blind
+/// manoeuvre's backing time of one body diameter at cruise speed.
+pub fn config(
+    body: &Body,
+    order: Order,
+    steps: usize,
+    executed: bool,
+    manoeuvre: Manoeuvre,
+    seed: u64,
+) -> TrainingConfig {
+    TrainingConfig {
+        order,
+        executed,
+        node_time: steps.max(1) as f64 * body.dt,
+        manoeuvre,
+        back_time: 2.0 * body.radius / body.cruise_speed.abs().max(1e-3),
+        rear: rear_css(body),
+        seed,
+        ..TrainingConfig::default()
+    }
+}
+
+/// The used proximity CSs facing more than 90 degrees off the heading.
+pub fn rear_css(body: &Body) -> Vec<usize> {
+    body.used_proximity
+        .iter()
+        .enumerate()
+        .filter(|&(_, &i)| body.proximity[i].heading_deg.abs() > 90.0)
+        .map(|(k, _)| k)
+        .collect()
+}
+
 /// What one protocol step did.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Outcome {
-    /// A collision event: the UCS of eq 2 fired (its onset).
+    /// A training collision: the UCS of eq 2 fired with a node on.
     pub collision_event: bool,
     /// The frame carried a collision (onset or still in contact).
     pub in_collision: bool,
+    /// The frame was a contact during the get-free manoeuvre.
+    pub manoeuvre_contact: bool,
     /// The light reward UCS fired.
     pub reward: bool,
-    /// The controller's command.
+    /// The phase the step ran in.
+    pub phase: Phase,
+    /// What was driven.
     pub cmd: MotorCommand,
 }
 
-/// The node-by-node explorer.
+/// The trainer and the robot's senses between steps.
 #[derive(Debug, Clone)]
 pub struct Explorer {
-    /// The node turned on now.
-    pub node: usize,
-    /// Position in the back-and-forth sweep of the nodes.
-    sweep: usize,
-    on_node: usize,
-    time_limit: usize,
-    forced: bool,
-    protocol: Protocol,
-    collided: bool,
-    frame: SensorFrame,
+    /// The protocol's state.
+    pub trainer: Trainer,
+    driver: Driver,
 }
 
 impl Explorer {
-    /// Start at node 0. `forced`: the robot executes the turned-on node's
-    /// angular velocity (eq 10); otherwise the node is only the desired one.
-    pub fn new(time_limit: usize, forced: bool, protocol: Protocol) -> Self {
-        Self {
-            node: 0,
-            sweep: 0,
-            on_node: 0,
-            time_limit: time_limit.max(1),
-            forced,
-            protocol,
-            collided: false,
-            frame: SensorFrame::default(),
-        }
+    /// Train `ctl` in a world of `body` with `config`, one step per control period.
+    pub fn new(
+        ctl: &Controller,
+        body: &Body,
+        config: TrainingConfig,
+    ) -> Result<Self, operant_core::Error> {
+        Ok(Self {
+            trainer: Trainer::new(config, ctl, body.dt)?,
+            driver: Driver::default(),
+        })
     }
 
-    /// The next node in the protocol's order.
-    fn next_node(&mut self, nodes: usize) {
-        self.on_node = 0;
-        if self.protocol == Protocol::Explore {
-            self.node = (self.node + 1) % nodes;
-            return;
-        }
-        let period = (2 * nodes).saturating_sub(2).max(1);
-        self.sweep = (self.sweep + 1) % period;
-        self.node = if self.sweep < nodes {
-            self.sweep
-        } else {
-            period - self.sweep
-        };
+    /// The node turned on now.
+    pub fn node(&self) -> usize {
+        self.trainer.node()
     }
 
-    /// One step: sense, let the controller learn, then free the robot after a
-    /// collision or drive the node for one period.
+    /// One step: sense, let the trainer step the controller or run the
+    /// manoeuvre, and drive the result for one period.
     pub fn step(&mut self, ctl: &mut Controller, world: &mut World) -> Outcome {
-        let nodes = ctl.params().nodes;
-        self.sense(world);
-        let cmd = if self.forced {
-            ctl.step_node(&self.frame, self.node)
-        } else {
-            self.frame.target_angle = ctl.target_angle_for_node(self.node);
-            ctl.step(&self.frame)
-        }
-        .expect("simulated frames are valid");
-        let d = *ctl.diagnostics();
-        let in_collision = self.frame.collision;
-        self.advance(world, nodes, (cmd.wheel_left, cmd.wheel_right));
+        self.driver.sense(world);
+        let s = self
+            .trainer
+            .step(ctl, &self.driver.frame)
+            .expect("simulated frames fit the layout");
+        let reward = s.stepped && ctl.diagnostics().reward;
+        let in_collision = self.driver.frame.collision;
+        self.driver
+            .drive(world, (s.cmd.wheel_left, s.cmd.wheel_right));
         Outcome {
-            collision_event: d.collision_ucs,
+            collision_event: s.training_collision,
             in_collision,
-            reward: d.reward,
-            cmd,
-        }
-    }
-
-    /// The step's frame: the sensors, and a collision if the last drive hit
-    /// something or a range sensor is at its minimum.
-    pub fn sense(&mut self, world: &mut World) -> &SensorFrame {
-        sense(world, self.collided, &mut self.frame);
-        &self.frame
-    }
-
-    /// The step's end, once the controller has answered the frame `sense`
-    /// gave with `wheels` (left, right): after a collision free the robot and
-    /// turn on the next node, otherwise drive one period and hand over once
-    /// the node's time is up.
-    pub fn advance(&mut self, world: &mut World, nodes: usize, wheels: (f64, f64)) {
-        if self.frame.collision {
-            world.free();
-            self.collided = false;
-            self.next_node(nodes);
-        } else {
-            self.collided = world.drive(wheels.0, wheels.1);
-            self.on_node += 1;
-            if self.on_node >= self.time_limit {
-                if self.protocol == Protocol::Brief {
-                    world.turn_random();
-                }
-                self.next_node(nodes);
-            }
+            manoeuvre_contact: s.manoeuvre_contact,
+            reward,
+            phase: s.phase,
+            cmd: s.cmd,
         }
     }
 }
 
-/// Drive with the controller's own commands (no training protocol).
+/// Drive with the controller's own commands (no training protocol), or with
+/// commands from elsewhere (`sense` then `drive`).
 #[derive(Debug, Clone, Default)]
 pub struct Driver {
     collided: bool,
@@ -175,9 +150,11 @@ impl Driver {
         (cmd, self.drive(world, (cmd.wheel_left, cmd.wheel_right)))
     }
 
-    /// The step's frame (as `Explorer::sense`), for a controller elsewhere.
+    /// The step's frame: the sensors, and a collision if the last drive hit
+    /// something or a range sensor is at its minimum (section 3's UCS).
     pub fn sense(&mut self, world: &mut World) -> &SensorFrame {
-        sense(world, self.collided, &mut self.frame);
+        world.sense(&mut self.frame);
+        self.frame.collision = self.collided || world.at_minimum_range(&self.frame);
         &self.frame
     }
 
@@ -187,11 +164,4 @@ impl Driver {
         self.collided = world.drive(wheels.0, wheels.1);
         self.collided
     }
-}
-
-/// Read the sensors into `frame`, with a collision if the last drive hit
-/// something (`collided`) or a range sensor is at its minimum (section 3's UCS).
-fn sense(world: &mut World, collided: bool, frame: &mut SensorFrame) {
-    world.sense(frame);
-    frame.collision = collided || world.at_minimum_range(frame);
 }

@@ -99,6 +99,7 @@ fn echo_loopback() -> (
                 fear: 0.0,
                 pleasure: 0.0,
                 hunger: 0.0,
+                training: None,
             };
             let Ok(bytes) = serde_json::to_vec(&c) else {
                 return;
@@ -250,10 +251,8 @@ fn main() {
                     time: seq as f64 / hz,
                     proximity: vec![0.0, 300.0, 500.0, 0.0, 0.0, 0.0, 0.0, 0.0],
                     light: vec![480.0; 8],
-                    collision: seq.is_multiple_of(40),
-                    target_angle: 0.0,
-                    explore_node: None,
-                    layout: None,
+                    collision: Some(seq.is_multiple_of(40)),
+                    ..Sense::default()
                 };
                 for p in &pubs {
                     p.put(serde_json::to_vec(&frame(0)).unwrap())

@@ -40,10 +40,8 @@ fn main() {
         time: 0.0,
         proximity: vec![0.0, 300.0, 500.0, 0.0, 0.0, 0.0, 0.0, 0.0],
         light: vec![480.0; 8],
-        collision: false,
-        target_angle: 0.0,
-        explore_node: None,
-        layout: None,
+        collision: Some(false),
+        ..Sense::default()
     };
     let payload = serde_json::to_vec(&frame).unwrap();
     let mut c = Client::open(&client, "bench").unwrap();

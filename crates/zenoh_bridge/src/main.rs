@@ -74,9 +74,9 @@ enum Command {
         /// Seed of the start pose and noise.
         #[arg(long, default_value_t = 1)]
         seed: u64,
-        /// Training collisions (section 5's protocol).
+        /// Training collisions (section 5's protocol, run by the service).
         #[arg(long, default_value_t = 50)]
-        train: usize,
+        train: u64,
         /// Evaluation steps before and after training, learning off.
         #[arg(long, default_value_t = 500)]
         eval: usize,
@@ -165,7 +165,19 @@ fn run(cli: Cli) -> Result<(), String> {
             .all_sensors();
             let sc = operant_sim::Scenario::named(&scenario)?;
             let mut c = Client::open(&o, &robot)?;
-            let mut sim = SimRobot::new(b, &sc, seed, operant_core::Params::default().nodes);
+            // The explore order, each node executed until the arena's
+            // diagonal is crossed: with the light CSs in the layout, the
+            // brief order learns worse (README, "The light-noise reward").
+            let steps = operant_sim::training::diagonal_steps(&b, &sc);
+            let config = operant_sim::training::config(
+                &b,
+                operant_sim::training::Order::Explore,
+                steps,
+                true,
+                operant_sim::training::Manoeuvre::Sensed,
+                seed,
+            );
+            let mut sim = SimRobot::new(b, &sc, seed, config);
             let r = evaluate_train_evaluate(&mut c, &mut sim, train, eval);
             let _ = c.control("learn_on");
             let (before, steps, after) = r?;
@@ -181,18 +193,13 @@ fn run(cli: Cli) -> Result<(), String> {
 fn evaluate_train_evaluate(
     c: &mut Client,
     sim: &mut SimRobot,
-    train: usize,
+    train: u64,
     eval: usize,
 ) -> Result<(usize, usize, usize), String> {
     c.exchange(operant_zenoh::messages::Sense {
-        seq: 0,
-        time: 0.0,
         proximity: vec![0.0; sim.world.body.used_proximity.len()],
         light: vec![500.0; sim.world.body.used_light.len()],
-        collision: false,
-        target_angle: 0.0,
-        explore_node: None,
-        layout: None,
+        ..Default::default()
     })?;
     c.control("learn_off")?;
     let before = sim.run(c, eval)?;

@@ -1,11 +1,11 @@
 //! The JSON messages on the wire. Field names are core's `SensorFrame` and
 //! `MotorCommand` names, so a frame is a `SensorFrame` plus `seq` and `time`.
 
-use operant_core::{MotorCommand, SensorFrame};
+use operant_core::{MotorCommand, Phase, SensorFrame, TrainingConfig};
 use serde::{Deserialize, Serialize};
 
 /// `<prefix>/<robot>/sense`: one sensor frame.
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize, schemars::JsonSchema)]
+#[derive(Debug, Clone, Default, PartialEq, Serialize, Deserialize, schemars::JsonSchema)]
 #[serde(deny_unknown_fields)]
 pub struct Sense {
     /// The robot's sequence number; the command that answers it carries it back.
@@ -18,15 +18,22 @@ pub struct Sense {
     /// Raw light readings.
     #[serde(default)]
     pub light: Vec<f64>,
-    /// The collision UCS.
-    #[serde(default)]
-    pub collision: bool,
+    /// The collision UCS. Required while the service trains the robot (the
+    /// protocol turns on it); false when absent otherwise.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub collision: Option<bool>,
     /// Heading error to a target, rad (0 = straight on).
     #[serde(default)]
     pub target_angle: f64,
-    /// Section 5's training: node k turned on (desired and executed).
-    #[serde(default)]
+    /// Section 5's training by hand: node k turned on (desired and executed).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
     pub explore_node: Option<usize>,
+    /// Section 5's training protocol, run by the service: from this frame on
+    /// (until `control` `train_off`, or the protocol's `collisions`), every
+    /// frame is one cycle of it and the command carries the node or the
+    /// get-free manoeuvre. A different request restarts the protocol.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub train: Option<TrainRequest>,
     /// A new robot may declare its layout in its first frame: a preset name
     /// (`khepera`, `khepera6`, `pioneer`) or a core `SensorLayout`.
     #[serde(default)]
@@ -39,10 +46,61 @@ impl Sense {
         SensorFrame {
             proximity: self.proximity.clone(),
             light: self.light.clone(),
-            collision: self.collision,
+            collision: self.collision.unwrap_or(false),
             target_angle: self.target_angle,
         }
     }
+
+    /// A frame from a core frame (`seq` and `time` to be set).
+    pub fn from_frame(f: &SensorFrame) -> Self {
+        Self {
+            proximity: f.proximity.clone(),
+            light: f.light.clone(),
+            collision: Some(f.collision),
+            target_angle: f.target_angle,
+            ..Self::default()
+        }
+    }
+}
+
+/// A robot's request to be trained by the service.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize, schemars::JsonSchema)]
+#[serde(deny_unknown_fields)]
+pub struct TrainRequest {
+    /// The robot's control period, s: the protocol's times are counted in it.
+    #[serde(default = "default_period")]
+    pub period: f64,
+    /// The protocol's settings (core's `TrainingConfig`; every field optional).
+    #[serde(default)]
+    pub config: TrainingConfig,
+}
+
+fn default_period() -> f64 {
+    0.1
+}
+
+impl Default for TrainRequest {
+    fn default() -> Self {
+        Self {
+            period: default_period(),
+            config: TrainingConfig::default(),
+        }
+    }
+}
+
+/// Where the service's training protocol is for a robot.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize, schemars::JsonSchema)]
+pub struct Training {
+    /// The protocol's phase this cycle: `node`, `backing`, `turning`, `done`.
+    pub phase: Phase,
+    /// The node turned on (or last turned on).
+    pub node: usize,
+    /// Training collisions so far.
+    pub training_collisions: u64,
+    /// Cycles in contact during the get-free manoeuvre so far.
+    pub manoeuvre_contacts: u64,
+    /// Cycles of the protocol so far.
+    pub cycles: u64,
 }
 
 /// A layout by preset name or in full.
@@ -79,12 +137,16 @@ pub struct Cmd {
     pub pleasure: f64,
     /// Hunger signal.
     pub hunger: f64,
+    /// The training protocol, while the service trains this robot.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub training: Option<Training>,
 }
 
 impl Cmd {
     /// From a core command.
     pub fn from_core(seq: u64, c: &MotorCommand) -> Self {
         Self {
+            training: None,
             seq,
             omega: c.omega,
             wheel_left: c.wheel_left,
@@ -119,6 +181,9 @@ pub struct Status {
     pub last_frame_age: f64,
     /// The watchdog stopped the robot and no frame has come since.
     pub stale: bool,
+    /// The training protocol, while the service trains this robot.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub training: Option<Training>,
 }
 
 /// `<prefix>/<robot>/error`: why a frame was refused.

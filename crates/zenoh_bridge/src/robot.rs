@@ -4,9 +4,10 @@
 //! whole learning loop runs distributed.
 
 use crate::keys::Keys;
-use crate::messages::{Cmd, Sense};
+use crate::messages::{Cmd, Sense, TrainRequest};
 use crate::net::{Options, zenoh_config};
-use operant_sim::training::{Driver, Explorer, Protocol, diagonal_steps};
+use operant_core::TrainingConfig;
+use operant_sim::training::Driver;
 use operant_sim::{Body, Scenario, World};
 use std::time::Duration;
 use zenoh::Wait;
@@ -111,63 +112,59 @@ impl Client {
     }
 }
 
-/// A simulated robot and the explore protocol (the simulator's
-/// `training::Explorer`: each node executed in turn until a collision or the
-/// time to cross the arena's diagonal).
+/// A simulated robot that the service trains: it streams its frames (the
+/// first asks for section 5's protocol) and drives the commands that answer
+/// them, so the whole learning loop runs distributed.
 pub struct SimRobot {
     /// The world.
     pub world: World,
-    explorer: Explorer,
     driver: Driver,
-    nodes: usize,
+    request: TrainRequest,
 }
 
 impl SimRobot {
-    /// A robot of `body` in `scenario`, start pose and noise from `seed`.
-    pub fn new(body: Body, scenario: &Scenario, seed: u64, nodes: usize) -> Self {
-        let explorer = Explorer::new(diagonal_steps(&body, scenario), true, Protocol::Explore);
+    /// A robot of `body` in `scenario`, start pose and noise from `seed`,
+    /// trained with `config` at the body's control period.
+    pub fn new(body: Body, scenario: &Scenario, seed: u64, config: TrainingConfig) -> Self {
+        let request = TrainRequest {
+            period: body.dt,
+            config,
+        };
         Self {
             world: World::new(body, scenario, seed),
-            explorer,
             driver: Driver::default(),
-            nodes,
+            request,
         }
     }
 
-    fn message(f: &operant_core::SensorFrame, time: f64, explore_node: Option<usize>) -> Sense {
-        Sense {
-            seq: 0,
-            time,
-            proximity: f.proximity.clone(),
-            light: f.light.clone(),
-            collision: f.collision,
-            target_angle: 0.0,
-            explore_node,
-            layout: None,
-        }
+    fn message(&mut self) -> Sense {
+        let mut s = Sense::from_frame(self.driver.sense(&mut self.world));
+        s.time = self.world.time;
+        s
     }
 
-    /// Train through the service until `events` collision onsets.
-    pub fn train(&mut self, c: &mut Client, events: usize) -> Result<usize, String> {
-        let (mut n, mut last, mut steps) = (0usize, false, 0usize);
-        while n < events {
-            let node = self.explorer.node;
-            let s = Self::message(
-                self.explorer.sense(&mut self.world),
-                self.world.time,
-                Some(node),
-            );
-            let col = s.collision;
+    /// Train through the service until `events` training collisions (the
+    /// first frame starts the protocol afresh), then end it (`train_off`);
+    /// the steps it took.
+    pub fn train(&mut self, c: &mut Client, events: u64) -> Result<usize, String> {
+        let mut steps = 0usize;
+        loop {
+            let mut s = self.message();
+            if steps == 0 {
+                s.train = Some(self.request.clone());
+            }
             let cmd = c.exchange(s)?;
             steps += 1;
-            n += usize::from(col && !last);
-            last = col;
-            self.explorer.advance(
-                &mut self.world,
-                self.nodes,
-                (cmd.wheel_left, cmd.wheel_right),
-            );
+            let t = cmd
+                .training
+                .ok_or("the service answered a training frame without its training state")?;
+            self.driver
+                .drive(&mut self.world, (cmd.wheel_left, cmd.wheel_right));
+            if t.training_collisions >= events {
+                break;
+            }
         }
+        c.control("train_off")?;
         Ok(steps)
     }
 
@@ -175,7 +172,7 @@ impl SimRobot {
     pub fn run(&mut self, c: &mut Client, steps: usize) -> Result<usize, String> {
         let mut hits = 0;
         for _ in 0..steps {
-            let s = Self::message(self.driver.sense(&mut self.world), self.world.time, None);
+            let s = self.message();
             let cmd = c.exchange(s)?;
             hits += usize::from(
                 self.driver

@@ -2,8 +2,8 @@
 //! counters and watchdog; every input is bytes and the time, every output a
 //! message to publish. The zenoh layer (`net`) is a thin shell around this.
 
-use crate::messages::{Cmd, ErrorMsg, LayoutDecl, Sense, Status};
-use operant_core::{Controller, Params, SensorLayout, Wheels};
+use crate::messages::{Cmd, ErrorMsg, LayoutDecl, Sense, Status, TrainRequest, Training};
+use operant_core::{Controller, Params, SensorLayout, Trainer, Wheels};
 use std::collections::BTreeMap;
 use std::path::PathBuf;
 
@@ -62,6 +62,32 @@ pub struct Robot {
     last_frame: f64,
     stale: bool,
     format: Format,
+    /// Section 5's protocol, while the service trains this robot, and the
+    /// request that started it.
+    trainer: Option<(TrainRequest, Trainer)>,
+}
+
+impl Robot {
+    fn training(&self) -> Option<Training> {
+        self.trainer.as_ref().map(|(_, t)| {
+            let c = t.counts();
+            Training {
+                phase: t.phase(),
+                node: t.node(),
+                training_collisions: c.training_collisions,
+                manoeuvre_contacts: c.manoeuvre_contacts,
+                cycles: c.cycles,
+            }
+        })
+    }
+
+    /// Start (or restart) the protocol.
+    fn train(&mut self, req: TrainRequest) -> Result<(), String> {
+        let t = Trainer::new(req.config.clone(), &self.ctl, req.period)
+            .map_err(|e| e.to_string())?;
+        self.trainer = Some((req, t));
+        Ok(())
+    }
 }
 
 /// A payload format, declared in the zenoh encoding.
@@ -167,6 +193,7 @@ impl Service {
             last_frame: f64::NAN,
             stale: false,
             format: Format::Json,
+            trainer: None,
         })
     }
 
@@ -216,27 +243,58 @@ impl Service {
                 });
             }
         };
+        let refuse = |r: &mut Robot, error: String| {
+            r.malformed += 1;
+            Answer::Error(ErrorMsg {
+                seq: Some(s.seq),
+                error,
+            })
+        };
+        if let Some(req) = &s.train
+            && r.trainer.as_ref().is_none_or(|(old, _)| old != req)
+            && let Err(e) = r.train(req.clone())
+        {
+            return refuse(r, format!("train: {e}"));
+        }
         let frame = s.frame();
-        let result = match s.explore_node {
-            Some(k) => r.ctl.step_node(&frame, k),
-            None => r.ctl.step(&frame),
+        let result = match (&mut r.trainer, s.explore_node) {
+            (Some(_), Some(_)) => {
+                return refuse(
+                    r,
+                    "explore_node while the service trains this robot: send one or the \
+                     other (control train_off ends the protocol)"
+                        .into(),
+                );
+            }
+            (Some(_), None) if s.collision.is_none() => {
+                return refuse(
+                    r,
+                    "collision missing: while the service trains this robot every frame \
+                     must say whether it is in collision (the protocol turns on it)"
+                        .into(),
+                );
+            }
+            (Some((_, t)), None) => t
+                .step(&mut r.ctl, &frame)
+                .map(|x| (x.cmd, x.training_collision)),
+            (None, k) => match k {
+                Some(k) => r.ctl.step_node(&frame, k),
+                None => r.ctl.step(&frame),
+            }
+            .map(|c| (c, r.ctl.diagnostics().collision_ucs)),
         };
         match result {
-            Ok(c) => {
+            Ok((c, ucs)) => {
                 r.frames += 1;
-                r.collisions += u64::from(r.ctl.diagnostics().collision_ucs);
+                r.collisions += u64::from(ucs);
                 r.last_seq = s.seq;
                 r.last_frame = now;
                 r.stale = false;
-                Answer::Cmd(Cmd::from_core(s.seq, &c))
+                let mut cmd = Cmd::from_core(s.seq, &c);
+                cmd.training = r.training();
+                Answer::Cmd(cmd)
             }
-            Err(e) => {
-                r.malformed += 1;
-                Answer::Error(ErrorMsg {
-                    seq: Some(s.seq),
-                    error: e.to_string(),
-                })
-            }
+            Err(e) => refuse(r, e.to_string()),
         }
     }
 
@@ -273,10 +331,13 @@ impl Service {
                 -1.0
             },
             stale: r.stale,
+            training: r.training(),
         })
     }
 
-    /// `control` operations: `learn_on`, `learn_off`, `reset`, `save`, `load`.
+    /// `control` operations: `learn_on`, `learn_off`, `reset`, `save`,
+    /// `load`, `train` (section 5's protocol with its defaults and a 0.1 s
+    /// period; a frame's `train` field chooses its own) and `train_off`.
     pub fn control(&mut self, robot: &str, op: &str) -> Result<String, String> {
         let file = self.state_file(robot);
         let r = self
@@ -287,6 +348,8 @@ impl Service {
             "learn_on" | "learn on" => r.ctl.set_learning(true),
             "learn_off" | "learn off" => r.ctl.set_learning(false),
             "reset" => r.ctl.reset(),
+            "train" => r.train(TrainRequest::default())?,
+            "train_off" | "train off" => r.trainer = None,
             "save" => {
                 let f = file.ok_or("no --state-dir: nowhere to save")?;
                 save(&f, &r.ctl.snapshot())?;
@@ -301,7 +364,8 @@ impl Service {
             }
             other => {
                 return Err(format!(
-                    "unknown operation {other:?} (learn_on, learn_off, reset, save, load)"
+                    "unknown operation {other:?} (learn_on, learn_off, reset, save, load, \
+                     train, train_off)"
                 ));
             }
         }

@@ -12,7 +12,16 @@ fn a_sim_robot_learns_to_avoid_obstacles_through_the_service() {
     let sc = operant_sim::Scenario::builtin("khepera_cluttered").unwrap();
     let mut c = Client::open(&client_opts, "k1").unwrap();
     // Subscriptions take a moment to reach the other side.
-    let mut sim = SimRobot::new(body, &sc, 1, operant_core::Params::default().nodes);
+    let steps = operant_sim::training::diagonal_steps(&body, &sc);
+    let config = operant_sim::training::config(
+        &body,
+        operant_sim::training::Order::Explore,
+        steps,
+        true,
+        operant_sim::training::Manoeuvre::Sensed,
+        1,
+    );
+    let mut sim = SimRobot::new(body, &sc, 1, config);
     let mut ready = false;
     for _ in 0..50 {
         c.timeout = std::time::Duration::from_millis(200);

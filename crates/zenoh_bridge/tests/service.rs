@@ -9,10 +9,9 @@ fn frame(seq: u64, collision: bool) -> Vec<u8> {
         time: 0.0,
         proximity: vec![0.0, 900.0, 700.0, 0.0, 0.0, 0.0, 0.0, 0.0],
         light: vec![500.0; 8],
-        collision,
+        collision: Some(collision),
         target_angle: 0.3,
-        explore_node: None,
-        layout: None,
+        ..Sense::default()
     })
     .unwrap()
 }
@@ -188,4 +187,85 @@ fn a_robot_beyond_max_robots_is_refused_and_the_others_go_on() {
         s.on_sense("a", &frame(2, false), 0.1),
         Answer::Cmd(_)
     ));
+}
+
+fn json(v: serde_json::Value) -> Vec<u8> {
+    serde_json::to_vec(&v).unwrap()
+}
+
+fn cmd_of(a: Answer) -> operant_zenoh::messages::Cmd {
+    match a {
+        Answer::Cmd(c) => c,
+        Answer::Error(e) => panic!("expected a command, got {e:?}"),
+    }
+}
+
+#[test]
+fn a_robot_that_asks_to_be_trained_gets_the_protocols_nodes_and_manoeuvre_and_only_streams_frames()
+{
+    let mut s = Service::new(Config::default());
+    let dark = vec![500.0; 8];
+    let near = vec![0.0, 900.0, 700.0, 0.0, 0.0, 0.0, 0.0, 0.0];
+    let first = json(serde_json::json!({
+        "seq": 1, "proximity": near, "light": dark, "collision": false,
+        "train": {"period": 0.1, "config": {"order": "explore", "executed": true, "seed": 4}}
+    }));
+    let c = cmd_of(s.on_sense("t1", &first, 0.0));
+    let t = c.training.expect("training state in the command");
+    assert_eq!((t.phase, t.node, t.training_collisions), (operant_core::Phase::Node, 0, 0));
+    // From here on plain frames: a collision is a training collision and
+    // the next frames are the get-free manoeuvre (backing: both wheels back).
+    let plain = |seq: u64, collision: bool| {
+        json(serde_json::json!({
+            "seq": seq, "proximity": near, "light": dark, "collision": collision
+        }))
+    };
+    let hit = cmd_of(s.on_sense("t1", &plain(2, true), 0.1));
+    assert!(hit.wheel_left < 0.0 && hit.wheel_right < 0.0, "{hit:?}");
+    assert_eq!(hit.training.unwrap().training_collisions, 1);
+    let back = cmd_of(s.on_sense("t1", &plain(3, false), 0.2));
+    assert_eq!(back.training.unwrap().phase, operant_core::Phase::Backing);
+    let st = s.status("t1", 0.2).unwrap();
+    assert_eq!(st.training.unwrap().training_collisions, 1);
+    assert_eq!(st.collisions, 1);
+    // The status and commands stop carrying training after train_off.
+    s.control("t1", "train_off").unwrap();
+    let c = cmd_of(s.on_sense("t1", &plain(4, false), 0.3));
+    assert!(c.training.is_none());
+    s.control("t1", "train").unwrap();
+    assert!(s.status("t1", 0.3).unwrap().training.is_some());
+}
+
+#[test]
+fn training_refuses_a_frame_without_the_collision_flag_and_a_layout_it_cannot_use() {
+    let mut s = Service::new(Config::default());
+    let (zeros, dark) = (vec![0.0; 8], vec![500.0; 8]);
+    let start = json(serde_json::json!({
+        "seq": 1, "proximity": zeros, "light": dark, "collision": false, "train": {}
+    }));
+    cmd_of(s.on_sense("t2", &start, 0.0));
+    let silent = json(serde_json::json!({"seq": 2, "proximity": zeros, "light": dark}));
+    let e = error_of(s.on_sense("t2", &silent, 0.1));
+    assert!(e.contains("collision missing"), "{e}");
+    let both = json(serde_json::json!({
+        "seq": 3, "proximity": zeros, "light": dark, "collision": false, "explore_node": 2
+    }));
+    assert!(error_of(s.on_sense("t2", &both, 0.2)).contains("explore_node"));
+    assert_eq!(s.status("t2", 0.2).unwrap().malformed, 2);
+    // Without training, a frame may leave the flag out (false).
+    s.control("t2", "train_off").unwrap();
+    cmd_of(s.on_sense("t2", &silent, 0.3));
+    // A light-only robot has nothing to train avoidance with.
+    let light_only = json(serde_json::json!({
+        "seq": 1, "proximity": [], "light": [500.0, 500.0], "collision": false, "train": {},
+        "layout": {"layout": {"proximity": [], "light": [{"polarity": "range", "max": 500.0}, {"polarity": "range", "max": 500.0}]},
+                   "wheels": {"base": 0.05, "cruise_speed": 0.04, "max_speed": 1.0}}
+    }));
+    let e = error_of(s.on_sense("t3", &light_only, 0.0));
+    assert!(e.contains("train") && e.contains("no proximity CS"), "{e}");
+    let bad = json(serde_json::json!({
+        "seq": 1, "proximity": zeros, "light": dark, "collision": false,
+        "train": {"period": 0.0}
+    }));
+    assert!(error_of(s.on_sense("t4", &bad, 0.0)).contains("period"));
 }
