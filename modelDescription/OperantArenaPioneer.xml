@@ -1,5 +1,5 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="2.0" modelName="OperantArenaPioneer" guid="{2271e54b-c4b4-5b68-6af5-ea348dfdb589}" description="A differential-drive robot in a 2D arena (operant-sim): wheel speeds in, raw sensor readings, collision and pose out" generationTool="operant-fmu 0.1.0" variableNamingConvention="structured" numberOfEventIndicators="0">
+<fmiModelDescription fmiVersion="2.0" modelName="OperantArenaPioneer" guid="{6c2a0d35-46ec-1ade-fdd9-342b98b4e3e7}" description="A differential-drive robot in a 2D arena (operant-sim): wheel speeds in, raw sensor readings, collision and pose out" generationTool="operant-fmu 0.1.0" variableNamingConvention="structured" numberOfEventIndicators="0">
   <CoSimulation modelIdentifier="OperantArenaPioneer" canHandleVariableCommunicationStepSize="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" canNotUseMemoryManagementFunctions="true" canBeInstantiatedOnlyOncePerProcess="false" providesDirectionalDerivative="false"/>
   <UnitDefinitions>
     <Unit name="m"/>
@@ -21,54 +21,52 @@
     <ScalarVariable name="seed" valueReference="1" causality="parameter" variability="fixed" description="seed of the start pose, sensor noise and slip">
       <Integer start="1" min="0"/>
     </ScalarVariable>
-    <ScalarVariable name="free_after_collision" valueReference="2" causality="parameter" variability="tunable" description="training: a step that starts in collision backs off and turns in place instead of driving">
-      <Boolean start="false"/>
-    </ScalarVariable>
-    <ScalarVariable name="wheel_left" valueReference="3" causality="input" variability="continuous" description="left wheel speed">
+    <ScalarVariable name="wheel_left" valueReference="2" causality="input" variability="continuous" description="left wheel speed">
       <Real start="0.0" unit="m/s" min="-0.4" max="0.4"/>
     </ScalarVariable>
-    <ScalarVariable name="wheel_right" valueReference="4" causality="input" variability="continuous" description="right wheel speed">
+    <ScalarVariable name="wheel_right" valueReference="3" causality="input" variability="continuous" description="right wheel speed">
       <Real start="0.0" unit="m/s" min="-0.4" max="0.4"/>
     </ScalarVariable>
-    <ScalarVariable name="proximity[1]" valueReference="5" causality="output" variability="continuous" description="sonar range at +90 deg" initial="calculated">
+    <ScalarVariable name="proximity[1]" valueReference="4" causality="output" variability="continuous" description="sonar range at +90 deg" initial="calculated">
       <Real unit="mm"/>
     </ScalarVariable>
-    <ScalarVariable name="proximity[2]" valueReference="6" causality="output" variability="continuous" description="sonar range at +30 deg" initial="calculated">
+    <ScalarVariable name="proximity[2]" valueReference="5" causality="output" variability="continuous" description="sonar range at +30 deg" initial="calculated">
       <Real unit="mm"/>
     </ScalarVariable>
-    <ScalarVariable name="proximity[3]" valueReference="7" causality="output" variability="continuous" description="sonar range at +15 deg" initial="calculated">
+    <ScalarVariable name="proximity[3]" valueReference="6" causality="output" variability="continuous" description="sonar range at +15 deg" initial="calculated">
       <Real unit="mm"/>
     </ScalarVariable>
-    <ScalarVariable name="proximity[4]" valueReference="8" causality="output" variability="continuous" description="sonar range at +0 deg" initial="calculated">
+    <ScalarVariable name="proximity[4]" valueReference="7" causality="output" variability="continuous" description="sonar range at +0 deg" initial="calculated">
       <Real unit="mm"/>
     </ScalarVariable>
-    <ScalarVariable name="proximity[5]" valueReference="9" causality="output" variability="continuous" description="sonar range at -15 deg" initial="calculated">
+    <ScalarVariable name="proximity[5]" valueReference="8" causality="output" variability="continuous" description="sonar range at -15 deg" initial="calculated">
       <Real unit="mm"/>
     </ScalarVariable>
-    <ScalarVariable name="proximity[6]" valueReference="10" causality="output" variability="continuous" description="sonar range at -30 deg" initial="calculated">
+    <ScalarVariable name="proximity[6]" valueReference="9" causality="output" variability="continuous" description="sonar range at -30 deg" initial="calculated">
       <Real unit="mm"/>
     </ScalarVariable>
-    <ScalarVariable name="proximity[7]" valueReference="11" causality="output" variability="continuous" description="sonar range at -90 deg" initial="calculated">
+    <ScalarVariable name="proximity[7]" valueReference="10" causality="output" variability="continuous" description="sonar range at -90 deg" initial="calculated">
       <Real unit="mm"/>
     </ScalarVariable>
-    <ScalarVariable name="collision" valueReference="12" causality="output" variability="discrete" description="the UCS: the body pushes into an obstacle, or a sonar reads its minimum range" initial="calculated">
+    <ScalarVariable name="collision" valueReference="11" causality="output" variability="discrete" description="the UCS: the body pushes into an obstacle, or a sonar reads its minimum range" initial="calculated">
       <Boolean/>
     </ScalarVariable>
-    <ScalarVariable name="light_increase" valueReference="13" causality="output" variability="discrete" description="summed normalised light rose by more than 0.02 since the last step" initial="calculated">
+    <ScalarVariable name="light_increase" valueReference="12" causality="output" variability="discrete" description="summed normalised light rose by more than 0.02 since the last step" initial="calculated">
       <Boolean/>
     </ScalarVariable>
-    <ScalarVariable name="x" valueReference="14" causality="output" variability="continuous" description="true position x" initial="calculated">
+    <ScalarVariable name="x" valueReference="13" causality="output" variability="continuous" description="true position x" initial="calculated">
       <Real unit="m"/>
     </ScalarVariable>
-    <ScalarVariable name="y" valueReference="15" causality="output" variability="continuous" description="true position y" initial="calculated">
+    <ScalarVariable name="y" valueReference="14" causality="output" variability="continuous" description="true position y" initial="calculated">
       <Real unit="m"/>
     </ScalarVariable>
-    <ScalarVariable name="theta" valueReference="16" causality="output" variability="continuous" description="true heading, counter-clockwise from +x" initial="calculated">
+    <ScalarVariable name="theta" valueReference="15" causality="output" variability="continuous" description="true heading, counter-clockwise from +x" initial="calculated">
       <Real unit="rad"/>
     </ScalarVariable>
   </ModelVariables>
   <ModelStructure>
     <Outputs>
+      <Unknown index="5"/>
       <Unknown index="6"/>
       <Unknown index="7"/>
       <Unknown index="8"/>
@@ -80,9 +78,9 @@
       <Unknown index="14"/>
       <Unknown index="15"/>
       <Unknown index="16"/>
-      <Unknown index="17"/>
     </Outputs>
     <InitialUnknowns>
+      <Unknown index="5"/>
       <Unknown index="6"/>
       <Unknown index="7"/>
       <Unknown index="8"/>
@@ -94,7 +92,6 @@
       <Unknown index="14"/>
       <Unknown index="15"/>
       <Unknown index="16"/>
-      <Unknown index="17"/>
     </InitialUnknowns>
   </ModelStructure>
 </fmiModelDescription>

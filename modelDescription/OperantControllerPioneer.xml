@@ -1,5 +1,5 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="2.0" modelName="OperantControllerPioneer" guid="{31627adc-ff83-fc56-15c4-2ace675b179d}" description="Chang &amp; Gaudiano&apos;s conditioning network (eqs 1-11, fear and pleasure drives, hunger cycle): one cycle per doStep" generationTool="operant-fmu 0.1.0" variableNamingConvention="structured" numberOfEventIndicators="0">
+<fmiModelDescription fmiVersion="2.0" modelName="OperantControllerPioneer" guid="{d28026e7-24c0-4fac-3aa6-d99956f0d5a5}" description="Chang &amp; Gaudiano&apos;s conditioning network (eqs 1-11, fear and pleasure drives, hunger cycle): one cycle per doStep" generationTool="operant-fmu 0.1.0" variableNamingConvention="structured" numberOfEventIndicators="0">
   <CoSimulation modelIdentifier="OperantControllerPioneer" canHandleVariableCommunicationStepSize="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" canNotUseMemoryManagementFunctions="true" canBeInstantiatedOnlyOncePerProcess="false" providesDirectionalDerivative="false"/>
   <UnitDefinitions>
     <Unit name="m/s"/>
@@ -114,76 +114,132 @@
     <ScalarVariable name="learning" valueReference="32" causality="parameter" variability="tunable" description="learning on (false: evaluation mode, weights untouched)">
       <Boolean start="true"/>
     </ScalarVariable>
-    <ScalarVariable name="proximity[1]" valueReference="33" causality="input" variability="continuous" description="range reading, smaller = closer">
+    <ScalarVariable name="training.back_margin" valueReference="33" causality="parameter" variability="tunable" description="section 5&apos;s training protocol (operant_core::TrainingConfig field), used while `train` is true">
+      <Real start="1.4"/>
+    </ScalarVariable>
+    <ScalarVariable name="training.back_max" valueReference="34" causality="parameter" variability="tunable" description="section 5&apos;s training protocol (operant_core::TrainingConfig field), used while `train` is true">
+      <Real start="3.0"/>
+    </ScalarVariable>
+    <ScalarVariable name="training.back_time" valueReference="35" causality="parameter" variability="tunable" description="section 5&apos;s training protocol (operant_core::TrainingConfig field), used while `train` is true">
+      <Real start="2.1999999999999997"/>
+    </ScalarVariable>
+    <ScalarVariable name="training.collisions" valueReference="36" causality="parameter" variability="tunable" description="section 5&apos;s training protocol (operant_core::TrainingConfig field), used while `train` is true">
+      <Integer start="0"/>
+    </ScalarVariable>
+    <ScalarVariable name="training.executed" valueReference="37" causality="parameter" variability="tunable" description="section 5&apos;s training protocol (operant_core::TrainingConfig field), used while `train` is true">
+      <Boolean start="true"/>
+    </ScalarVariable>
+    <ScalarVariable name="training.manoeuvre" valueReference="38" causality="parameter" variability="tunable" description="section 5&apos;s training protocol (operant_core::TrainingConfig field), used while `train` is true">
+      <String start="sensed"/>
+    </ScalarVariable>
+    <ScalarVariable name="training.near_rise" valueReference="39" causality="parameter" variability="tunable" description="section 5&apos;s training protocol (operant_core::TrainingConfig field), used while `train` is true">
+      <Real start="0.15"/>
+    </ScalarVariable>
+    <ScalarVariable name="training.node_time" valueReference="40" causality="parameter" variability="tunable" description="section 5&apos;s training protocol (operant_core::TrainingConfig field), used while `train` is true">
+      <Real start="50.0"/>
+    </ScalarVariable>
+    <ScalarVariable name="training.order" valueReference="41" causality="parameter" variability="tunable" description="section 5&apos;s training protocol (operant_core::TrainingConfig field), used while `train` is true">
+      <String start="explore"/>
+    </ScalarVariable>
+    <ScalarVariable name="training.seed" valueReference="42" causality="parameter" variability="tunable" description="section 5&apos;s training protocol (operant_core::TrainingConfig field), used while `train` is true">
+      <Integer start="1"/>
+    </ScalarVariable>
+    <ScalarVariable name="training.turn_speed" valueReference="43" causality="parameter" variability="tunable" description="section 5&apos;s training protocol (operant_core::TrainingConfig field), used while `train` is true">
+      <Real start="2.0"/>
+    </ScalarVariable>
+    <ScalarVariable name="proximity[1]" valueReference="44" causality="input" variability="continuous" description="range reading, smaller = closer">
       <Real start="500.0" unit="mm" min="0.0"/>
     </ScalarVariable>
-    <ScalarVariable name="proximity[2]" valueReference="34" causality="input" variability="continuous" description="range reading, smaller = closer">
+    <ScalarVariable name="proximity[2]" valueReference="45" causality="input" variability="continuous" description="range reading, smaller = closer">
       <Real start="500.0" unit="mm" min="0.0"/>
     </ScalarVariable>
-    <ScalarVariable name="proximity[3]" valueReference="35" causality="input" variability="continuous" description="range reading, smaller = closer">
+    <ScalarVariable name="proximity[3]" valueReference="46" causality="input" variability="continuous" description="range reading, smaller = closer">
       <Real start="500.0" unit="mm" min="0.0"/>
     </ScalarVariable>
-    <ScalarVariable name="proximity[4]" valueReference="36" causality="input" variability="continuous" description="range reading, smaller = closer">
+    <ScalarVariable name="proximity[4]" valueReference="47" causality="input" variability="continuous" description="range reading, smaller = closer">
       <Real start="500.0" unit="mm" min="0.0"/>
     </ScalarVariable>
-    <ScalarVariable name="proximity[5]" valueReference="37" causality="input" variability="continuous" description="range reading, smaller = closer">
+    <ScalarVariable name="proximity[5]" valueReference="48" causality="input" variability="continuous" description="range reading, smaller = closer">
       <Real start="500.0" unit="mm" min="0.0"/>
     </ScalarVariable>
-    <ScalarVariable name="proximity[6]" valueReference="38" causality="input" variability="continuous" description="range reading, smaller = closer">
+    <ScalarVariable name="proximity[6]" valueReference="49" causality="input" variability="continuous" description="range reading, smaller = closer">
       <Real start="500.0" unit="mm" min="0.0"/>
     </ScalarVariable>
-    <ScalarVariable name="proximity[7]" valueReference="39" causality="input" variability="continuous" description="range reading, smaller = closer">
+    <ScalarVariable name="proximity[7]" valueReference="50" causality="input" variability="continuous" description="range reading, smaller = closer">
       <Real start="500.0" unit="mm" min="0.0"/>
     </ScalarVariable>
-    <ScalarVariable name="collision" valueReference="40" causality="input" variability="discrete" description="the UCS: bump, minimum range or stalled wheels">
+    <ScalarVariable name="collision" valueReference="51" causality="input" variability="discrete" description="the UCS: bump, minimum range or stalled wheels">
       <Boolean start="false"/>
     </ScalarVariable>
-    <ScalarVariable name="target_angle" valueReference="41" causality="input" variability="continuous" description="heading error to a target, counter-clockwise positive (0 = straight on)">
+    <ScalarVariable name="target_angle" valueReference="52" causality="input" variability="continuous" description="heading error to a target, counter-clockwise positive (0 = straight on)">
       <Real start="0.0" unit="rad" min="-3.141592653589793" max="3.141592653589793"/>
     </ScalarVariable>
-    <ScalarVariable name="explore_node" valueReference="42" causality="input" variability="discrete" description="section 5 training: node k turned on (desired and executed); -1 = off">
+    <ScalarVariable name="explore_node" valueReference="53" causality="input" variability="discrete" description="section 5 training: node k turned on (desired and executed); -1 = off">
       <Integer start="-1" min="-1" max="2147483647"/>
     </ScalarVariable>
-    <ScalarVariable name="omega" valueReference="43" causality="output" variability="continuous" description="angular velocity of the winning node (eq 10), counter-clockwise positive" initial="calculated">
+    <ScalarVariable name="train" valueReference="54" causality="input" variability="discrete" description="section 5&apos;s training protocol run by the FMU: while true the wheel outputs carry the turned-on node or the get-free manoeuvre; the importer only feeds the sensors and the collision flag">
+      <Boolean start="false"/>
+    </ScalarVariable>
+    <ScalarVariable name="omega" valueReference="55" causality="output" variability="continuous" description="angular velocity of the winning node (eq 10), counter-clockwise positive" initial="calculated">
       <Real unit="rad/s"/>
     </ScalarVariable>
-    <ScalarVariable name="wheel_left" valueReference="44" causality="output" variability="continuous" description="left wheel speed" initial="calculated">
+    <ScalarVariable name="wheel_left" valueReference="56" causality="output" variability="continuous" description="left wheel speed" initial="calculated">
       <Real unit="m/s"/>
     </ScalarVariable>
-    <ScalarVariable name="wheel_right" valueReference="45" causality="output" variability="continuous" description="right wheel speed" initial="calculated">
+    <ScalarVariable name="wheel_right" valueReference="57" causality="output" variability="continuous" description="right wheel speed" initial="calculated">
       <Real unit="m/s"/>
     </ScalarVariable>
-    <ScalarVariable name="winner" valueReference="46" causality="output" variability="discrete" description="J, the winning angular-map node (0 = fastest right turn)" initial="calculated">
+    <ScalarVariable name="winner" valueReference="58" causality="output" variability="discrete" description="J, the winning angular-map node (0 = fastest right turn)" initial="calculated">
       <Integer/>
     </ScalarVariable>
-    <ScalarVariable name="fear" valueReference="47" causality="output" variability="continuous" description="fear drive activation y (eq 2)" initial="calculated">
+    <ScalarVariable name="fear" valueReference="59" causality="output" variability="continuous" description="fear drive activation y (eq 2)" initial="calculated">
       <Real/>
     </ScalarVariable>
-    <ScalarVariable name="pleasure" valueReference="48" causality="output" variability="continuous" description="pleasure drive activation y (eq 2)" initial="calculated">
+    <ScalarVariable name="pleasure" valueReference="60" causality="output" variability="continuous" description="pleasure drive activation y (eq 2)" initial="calculated">
       <Real/>
     </ScalarVariable>
-    <ScalarVariable name="hunger" valueReference="49" causality="output" variability="continuous" description="hunger signal (section 4.3; 1 when the cycle is off)" initial="calculated">
+    <ScalarVariable name="hunger" valueReference="61" causality="output" variability="continuous" description="hunger signal (section 4.3; 1 when the cycle is off)" initial="calculated">
       <Real/>
+    </ScalarVariable>
+    <ScalarVariable name="training_phase" valueReference="62" causality="output" variability="discrete" description="the training protocol&apos;s phase this step: 0 node on, 1 backing, 2 turning, 3 done (its collisions reached), -1 not training" initial="calculated">
+      <Integer/>
+    </ScalarVariable>
+    <ScalarVariable name="training_node" valueReference="63" causality="output" variability="discrete" description="the node the training protocol turned on (or last turned on)" initial="calculated">
+      <Integer/>
+    </ScalarVariable>
+    <ScalarVariable name="training_collisions" valueReference="64" causality="output" variability="discrete" description="training collisions so far (UCS onsets with a node on)" initial="calculated">
+      <Integer/>
+    </ScalarVariable>
+    <ScalarVariable name="manoeuvre_contacts" valueReference="65" causality="output" variability="discrete" description="steps in contact during the get-free manoeuvre so far (never training collisions)" initial="calculated">
+      <Integer/>
     </ScalarVariable>
   </ModelVariables>
   <ModelStructure>
     <Outputs>
-      <Unknown index="44"/>
-      <Unknown index="45"/>
-      <Unknown index="46"/>
-      <Unknown index="47"/>
-      <Unknown index="48"/>
-      <Unknown index="49"/>
-      <Unknown index="50"/>
+      <Unknown index="56"/>
+      <Unknown index="57"/>
+      <Unknown index="58"/>
+      <Unknown index="59"/>
+      <Unknown index="60"/>
+      <Unknown index="61"/>
+      <Unknown index="62"/>
+      <Unknown index="63"/>
+      <Unknown index="64"/>
+      <Unknown index="65"/>
+      <Unknown index="66"/>
     </Outputs>
     <InitialUnknowns>
-      <Unknown index="44"/>
-      <Unknown index="45"/>
-      <Unknown index="46"/>
-      <Unknown index="47"/>
-      <Unknown index="48"/>
-      <Unknown index="49"/>
-      <Unknown index="50"/>
+      <Unknown index="56"/>
+      <Unknown index="57"/>
+      <Unknown index="58"/>
+      <Unknown index="59"/>
+      <Unknown index="60"/>
+      <Unknown index="61"/>
+      <Unknown index="62"/>
+      <Unknown index="63"/>
+      <Unknown index="64"/>
+      <Unknown index="65"/>
+      <Unknown index="66"/>
     </InitialUnknowns>
   </ModelStructure>
 </fmiModelDescription>

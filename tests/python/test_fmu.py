@@ -1,5 +1,6 @@
 """The FMUs against fmpy, an independent FMI 2.0 importer (issue #4)."""
 
+import json
 import math
 
 import numpy as np
@@ -65,9 +66,11 @@ def _act(ctl, arena):
 
 
 def _evaluate(dist, ctl, seed):
-    """500 steps, learning off, from a new start; the controller's state is put back."""
+    """500 steps, learning and training off, from a new start; the
+    controller's state (its training protocol's included) is put back."""
     saved = ctl.fmu.getFMUstate()
     ctl.set("learning", False)
+    ctl.set("train", False)
     ctl.set("explore_node", -1)
     ctl.set("target_angle", 0.0)
     arena = Slave(dist / KHEPERA_ARENA, name="eval", start={"seed": seed}).init()
@@ -82,39 +85,85 @@ def _evaluate(dist, ctl, seed):
     return hits
 
 
-def test_closed_loop_learns_to_avoid_and_matches_the_rust_simulator(dist, operant_cli):
-    """Fig 11 through two FMUs and fmpy: the explore protocol (each node
-    executed in turn until a collision or the time limit; the arena frees the
-    robot), with evaluations before and after 20 training collisions, equal to
-    the simulator's `--explore` run."""
-    seed, target = 1, 20
-    ctl = Slave(dist / KHEPERA_CTL, name="controller").init()
-    arena = Slave(dist / KHEPERA_ARENA, name="arena", start={"seed": seed, "free_after_collision": True}).init()
-    nodes = ctl.get("nodes")
-    limit = math.ceil(math.hypot(0.6, 0.6) / (0.04 * 0.1))
-    before = _evaluate(dist, ctl, seed * 1_000_003)
-    node, on, events, last = 0, 0, 0, False
-    while events < target:
-        ctl.set("explore_node", node)
-        col = _sense(arena, ctl)
+def _train_to(ctl, arena, collisions):
+    """Section 5's protocol run by the controller FMU (`train`): the loop
+    only feeds the sensors and the collision flag and drives the wheels."""
+    ctl.set("train", True)
+    steps = 0
+    while ctl.get("training_collisions") < collisions:
+        _sense(arena, ctl)
         _act(ctl, arena)
-        events += col and not last
-        last = col
-        if col:
-            node, on = (node + 1) % nodes, 0
-        else:
-            on += 1
-            if on >= limit:
-                node, on = (node + 1) % nodes, 0
-    after = _evaluate(dist, ctl, seed * 1_000_003 + target)
-    ctl.close()
-    arena.close()
-    assert before >= 10 * max(after, 1) or (before >= 400 and after == 0), (before, after)
+        steps += 1
+        assert steps < 400_000, "training stalled"
+    return steps
+
+
+def _controller_snapshot(ctl):
+    """The learned state inside the FMU's serialized state (8 bytes of the
+    communication time, then the model's JSON)."""
+    state = ctl.fmu.getFMUstate()
+    blob = bytes(ctl.fmu.serializeFMUstate(state))
+    ctl.fmu.freeFMUstate(state)
+    return json.loads(blob[8:])["controller"]
+
+
+def test_fig11_through_the_fmu_pair_with_train_is_the_simulators_run_bit_for_bit(dist, operant_cli):
+    """Fig 11 through two FMUs and fmpy with the controller FMU's `train`
+    input (its defaults: the explore protocol, each node executed in turn),
+    evaluated before training and after 20, 50 and 80 training collisions:
+    the same collision steps per 500 as the simulator's `learning-curve
+    --all-sensors --explore` (seeds 1-3), the Fig 11 bar, and, for seed 1,
+    the learned state equal to the simulator's after 80 collisions."""
+    marks = [20, 50, 80]
     rust = operant_cli(
-        "experiment", "learning-curve", "--trials", "1", "--seed", str(seed), "--all-sensors", "--explore"
+        "experiment", "learning-curve", "--trials", "3", "--seed", "1", "--all-sensors", "--explore"
     )
-    evals = [e["collision_steps"] for e in rust["trials"][0]]
-    assert (before, after) == (evals[0], evals[target // 5]), (before, after, evals)
+    ours = []
+    for seed in (1, 2, 3):
+        ctl = Slave(dist / KHEPERA_CTL, name=f"controller{seed}", start={"training.seed": seed}).init()
+        arena = Slave(dist / KHEPERA_ARENA, name=f"arena{seed}", start={"seed": seed}).init()
+        evals = [_evaluate(dist, ctl, seed * 1_000_003)]
+        for k in marks:
+            _train_to(ctl, arena, k)
+            evals.append(_evaluate(dist, ctl, seed * 1_000_003 + k))
+        assert ctl.get("manoeuvre_contacts") <= ctl.get("training_collisions") * 10
+        if seed == 1:
+            snapshot = _controller_snapshot(ctl)
+        ctl.close()
+        arena.close()
+        sim = [e["collision_steps"] for e in rust["trials"][seed - 1]]
+        assert evals == [sim[0]] + [sim[k // 5] for k in marks], (seed, evals, sim)
+        ours.append(evals)
+    median = lambda k: sorted(e[k] for e in ours)[1]
+    assert median(0) >= 400, ours
+    assert median(2) <= 10, ours
+    operant_cli("experiment", "weights", "--all-sensors", "--explore", "--trials", "1")
+    from conftest import ROOT
+
+    sim_state = json.loads((ROOT / "target" / "pytest-out" / "controller_khepera.json").read_text())
+    assert json.dumps(snapshot, sort_keys=True) == json.dumps(sim_state, sort_keys=True)
+
+
+def test_train_refuses_explore_node_and_bad_settings_with_a_message(dist):
+    log = []
+    s = Slave(dist / KHEPERA_CTL, name="train-bad", log=log).init()
+    s.set("train", True)
+    s.set("explore_node", 2)
+    with pytest.raises(FMICallException):
+        s.step()
+    assert any("train and explore_node" in m for _, _, m in log), log
+    s.fmu.reset()
+    with pytest.raises(FMICallException):
+        s.set("training.order", "sideways")
+    assert any("training.order" in m for _, _, m in log), log
+    s.fmu.reset()
+    s.set("training.node_time", 0.0)
+    s.init()
+    s.set("train", True)
+    with pytest.raises(FMICallException):
+        s.step()
+    assert any("node_time" in m and "positive" in m for _, _, m in log), log
+    s.close()
 
 
 def _drive_controller(ctl, steps, k0):
@@ -215,7 +264,7 @@ def test_wrong_guid_fails_instantiation_cleanly(dist):
 
 def test_weights_learned_with_the_cli_are_the_controllers_start_state(operant_cli, tmp_path):
     """`operant experiment weights --all-sensors --explore` (the FMU's layout,
-    trained as its `explore_node` trains) writes a controller snapshot;
+    trained as its `train` input trains) writes a controller snapshot;
     `cargo xtask fmu --state` puts it in resources/; the FMU starts trained."""
     import subprocess
 

@@ -76,8 +76,10 @@ fn fig13_khepera_wander_preset_covers_the_arena_without_collisions() {
     let from_file = operant::load_params(&file).expect("the shipped preset loads");
     assert_eq!(Some(from_file), experiments::wander::params());
     let last = |v: Value| v["points"].as_array().unwrap().last().unwrap().clone();
-    let wander = last(one("wander", &ctx(5, vec![Robot::Khepera])));
-    let spin = last(one("learning-curve", &ctx(5, vec![Robot::Khepera])));
+    // 20 trials (seeds 1-20): single trials wander or not, and 5 are a draw
+    // (seeds 1-5 cover 3 cells, seeds 1-20 and 21-40 a median of 12).
+    let wander = last(one("wander", &ctx(20, vec![Robot::Khepera])));
+    let spin = last(one("learning-curve", &ctx(20, vec![Robot::Khepera])));
     assert_eq!(wander["training_collisions"], 80);
     assert!(
         f(&wander["median"]) <= 10.0,

@@ -90,8 +90,8 @@ impl Default for TrainingConfig {
             executed: false,
             node_time: 1.0,
             manoeuvre: Manoeuvre::Sensed,
-            back_margin: 0.3,
-            back_max: 2.0,
+            back_margin: 1.4,
+            back_max: 3.0,
             back_time: 1.4,
             turn_speed: 1.0,
             rear: Vec::new(),
@@ -188,6 +188,15 @@ pub struct Trainer {
     reference: Vec<f64>,
     last: MotorCommand,
     counts: TrainCounts,
+}
+
+/// Eq 1's I of proximity CS `k` (0 where a restored state names a CS the
+/// layout does not have).
+fn input(layout: &[crate::Polarity], frame: &SensorFrame, k: usize) -> f64 {
+    match (layout.get(k), frame.proximity.get(k)) {
+        (Some(p), Some(&x)) => p.input(x),
+        _ => 0.0,
+    }
 }
 
 /// Cycles for `t` seconds at `period`, at least `min` (a whole number of
@@ -350,7 +359,7 @@ impl Trainer {
         };
         let layout = &ctl.layout().proximity;
         for (r, &k) in self.reference.iter_mut().zip(&self.config.rear) {
-            *r = layout[k].input(frame.proximity[k]);
+            *r = input(layout, frame, k);
         }
     }
 
@@ -360,7 +369,7 @@ impl Trainer {
         self.reference
             .iter()
             .zip(&self.config.rear)
-            .any(|(&r, &k)| layout[k].input(frame.proximity[k]) - r > self.config.near_rise)
+            .any(|(&r, &k)| input(layout, frame, k) - r > self.config.near_rise)
     }
 
     /// One backing cycle; false when backing is over.

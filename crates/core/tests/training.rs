@@ -35,6 +35,7 @@ fn config(order: Order) -> TrainingConfig {
         order,
         node_time: 0.3,
         back_margin: 0.5,
+        turn_speed: 1.0,
         ..TrainingConfig::default()
     }
 }
@@ -87,9 +88,20 @@ fn the_brief_order_sweeps_back_and_forth_and_turns_to_a_fresh_heading_after_each
         k += run;
     }
     assert!(turns.len() > 10);
-    assert!(turns[..turns.len() - 1].iter().all(|&n| (min..=max).contains(&n)), "{turns:?}");
-    assert!(turns.iter().any(|&n| n != turns[0]), "the headings are drawn");
-    assert!(s.iter().all(|x| !x.training_collision && !x.manoeuvre_contact));
+    assert!(
+        turns[..turns.len() - 1]
+            .iter()
+            .all(|&n| (min..=max).contains(&n)),
+        "{turns:?}"
+    );
+    assert!(
+        turns.iter().any(|&n| n != turns[0]),
+        "the headings are drawn"
+    );
+    assert!(
+        s.iter()
+            .all(|x| !x.training_collision && !x.manoeuvre_contact)
+    );
 }
 
 #[test]
@@ -113,10 +125,15 @@ fn a_collision_is_learned_for_the_node_that_was_on_then_the_robot_backs_off_and_
     let mut t = Trainer::new(config(Order::Explore), &c, PERIOD).unwrap();
     t.step(&mut c, &free()).unwrap();
     let node = t.node();
-    let hit = t.step(&mut c, &frame([0.0, 800.0, 300.0, 0.0], true)).unwrap();
+    let hit = t
+        .step(&mut c, &frame([0.0, 800.0, 300.0, 0.0], true))
+        .unwrap();
     assert!(hit.stepped && hit.training_collision && !hit.manoeuvre_contact);
     assert_eq!((hit.phase, hit.node), (Phase::Node, node));
-    assert!(hit.cmd.wheel_left < 0.0 && hit.cmd.wheel_left == hit.cmd.wheel_right, "backs off at once");
+    assert!(
+        hit.cmd.wheel_left < 0.0 && hit.cmd.wheel_left == hit.cmd.wheel_right,
+        "backs off at once"
+    );
     // Eq 7: the inhibition is centred on the node that was on (G), not the next one.
     let zm = &c.state().zm_fear;
     let col = 1;
@@ -135,18 +152,32 @@ fn a_collision_is_learned_for_the_node_that_was_on_then_the_robot_backs_off_and_
         if x.phase == Phase::Node {
             break;
         }
-        assert!(!x.stepped, "the controller is not stepped while getting free");
+        assert!(
+            !x.stepped,
+            "the controller is not stepped while getting free"
+        );
         assert!(s.len() < 100);
     }
-    assert_eq!(c.state().zm_fear, before.zm_fear, "nothing is learned while getting free");
-    assert_eq!(c.state().steps, before.steps + 1, "stepped again only on the next node");
+    assert_eq!(
+        c.state().zm_fear,
+        before.zm_fear,
+        "nothing is learned while getting free"
+    );
+    assert_eq!(
+        c.state().steps,
+        before.steps + 1,
+        "stepped again only on the next node"
+    );
     let backing = s.iter().take_while(|x| x.phase == Phase::Backing).count();
     assert_eq!(
         backing, 4,
         "back_margin 0.5 s past the cleared contact (no rear CS declared, so \
          a front CS reading nearer does not stop it): {s:?}"
     );
-    let turning = s[backing..].iter().take_while(|x| x.phase == Phase::Turning).count();
+    let turning = s[backing..]
+        .iter()
+        .take_while(|x| x.phase == Phase::Turning)
+        .count();
     assert!((11..=21).contains(&turning), "{turning}");
     assert_eq!(s[backing + turning].phase, Phase::Node);
     assert_eq!(s[backing + turning].node, (node + 1) % c.params().nodes);
@@ -165,8 +196,11 @@ fn backing_stops_at_once_on_a_new_contact_or_a_cs_reading_nearer() {
             ..config(Order::Explore)
         };
         let mut t = Trainer::new(cfg, &c, PERIOD).unwrap();
-        t.step(&mut c, &frame([0.0, 800.0, 300.0, 0.0], true)).unwrap();
-        let clear = t.step(&mut c, &frame([0.0, 500.0, 200.0, 0.0], false)).unwrap();
+        t.step(&mut c, &frame([0.0, 800.0, 300.0, 0.0], true))
+            .unwrap();
+        let clear = t
+            .step(&mut c, &frame([0.0, 500.0, 200.0, 0.0], false))
+            .unwrap();
         assert_eq!(clear.phase, Phase::Backing, "{name}");
         let s = t.step(&mut c, &second).unwrap();
         assert_eq!(s.phase, Phase::Turning, "{name}: backing stopped");
@@ -179,7 +213,8 @@ fn backing_stops_at_once_on_a_new_contact_or_a_cs_reading_nearer() {
 fn contacts_while_getting_free_are_counted_apart_and_never_fire_the_ucs() {
     let mut c = controller();
     let mut t = Trainer::new(config(Order::Explore), &c, PERIOD).unwrap();
-    t.step(&mut c, &frame([0.0, 800.0, 0.0, 0.0], true)).unwrap();
+    t.step(&mut c, &frame([0.0, 800.0, 0.0, 0.0], true))
+        .unwrap();
     // Stuck: every frame a contact. Backing gives up after the margin, the
     // turn runs in contact, and the next node's first frame, still touching,
     // is no UCS onset: the controller is not taught by the manoeuvre's contacts.
@@ -199,7 +234,10 @@ fn contacts_while_getting_free_are_counted_apart_and_never_fire_the_ucs() {
     assert_eq!(t.counts().training_collisions, 1);
     assert_eq!(t.counts().manoeuvre_contacts as usize, s.len());
     let backing = s.iter().filter(|x| x.phase == Phase::Backing).count();
-    assert_eq!(backing, 4, "stalled backing gives up after the margin (5 cycles)");
+    assert_eq!(
+        backing, 4,
+        "stalled backing gives up after the margin (5 cycles)"
+    );
     // After a manoeuvre that cleared, a new contact is an onset again.
     for _ in 0..100 {
         if t.step(&mut c, &free()).unwrap().phase == Phase::Node {
@@ -219,10 +257,15 @@ fn the_blind_manoeuvre_backs_for_its_time_whatever_the_sensors_say() {
         ..config(Order::Explore)
     };
     let mut t = Trainer::new(cfg, &c, PERIOD).unwrap();
-    t.step(&mut c, &frame([0.0, 800.0, 0.0, 0.0], true)).unwrap();
+    t.step(&mut c, &frame([0.0, 800.0, 0.0, 0.0], true))
+        .unwrap();
     let s = steps(&mut t, &mut c, &frame([900.0, 0.0, 0.0, 900.0], true), 40);
     let backing = s.iter().take_while(|x| x.phase == Phase::Backing).count();
-    assert_eq!(backing + 1, 14, "1.4 s of backing, the collision frame's move included");
+    assert_eq!(
+        backing + 1,
+        14,
+        "1.4 s of backing, the collision frame's move included"
+    );
 }
 
 #[test]
@@ -238,7 +281,10 @@ fn the_same_seed_gives_the_same_protocol_bit_for_bit() {
         for k in 0..600 {
             let f = frame([(k % 13) as f64 * 70.0, 0.0, 0.0, 0.0], k % 17 == 0);
             let s = t.step(&mut c, &f).unwrap();
-            out.push(format!("{:?}", (s.phase, s.node, s.cmd.wheel_left, s.cmd.wheel_right)));
+            out.push(format!(
+                "{:?}",
+                (s.phase, s.node, s.cmd.wheel_left, s.cmd.wheel_right)
+            ));
         }
         (out, c.snapshot())
     };
@@ -256,7 +302,8 @@ fn after_its_collisions_training_is_over_and_the_controller_drives() {
     let mut t = Trainer::new(cfg, &c, PERIOD).unwrap();
     let mut k = 0;
     while t.phase() != Phase::Done {
-        t.step(&mut c, &frame([0.0, 800.0, 0.0, 0.0], k % 20 == 0)).unwrap();
+        t.step(&mut c, &frame([0.0, 800.0, 0.0, 0.0], k % 20 == 0))
+            .unwrap();
         k += 1;
         assert!(k < 200);
     }
@@ -310,6 +357,11 @@ fn what_the_protocol_cannot_use_is_refused_with_a_reason() {
         proximity: vec![0.0; 3],
         ..free()
     };
-    assert!(t.step(&mut c, &short).unwrap_err().to_string().contains("proximity"));
+    assert!(
+        t.step(&mut c, &short)
+            .unwrap_err()
+            .to_string()
+            .contains("proximity")
+    );
     assert_eq!(t.counts().cycles, 0, "a refused frame changes nothing");
 }

@@ -24,7 +24,6 @@ pub const LIGHT_INCREASE: f64 = 0.02;
 struct Idx {
     scenario: usize,
     seed: usize,
-    free: usize,
     wheel_left: usize,
     wheel_right: usize,
     proximity: usize,
@@ -52,12 +51,6 @@ fn table(b: &Body, default_scenario: &str) -> (Vec<Var>, Idx) {
         )
         .range(Some(0.0), None),
     );
-    let free = v.len();
-    v.push(Var::parameter(
-        "free_after_collision",
-        Value::Boolean(false),
-        "training: a step that starts in collision backs off and turns in place instead of driving",
-    ).tunable());
     let m = b.max_wheel_speed;
     let wheel_left = v.len();
     v.push(
@@ -132,7 +125,6 @@ fn table(b: &Body, default_scenario: &str) -> (Vec<Var>, Idx) {
         Idx {
             scenario,
             seed,
-            free,
             wheel_left,
             wheel_right,
             proximity,
@@ -170,7 +162,6 @@ pub fn descriptions() -> Vec<Description> {
 struct Saved {
     scenario: String,
     seed: i32,
-    free: bool,
     wheels: (f64, f64),
     world: Option<World>,
     frame: SensorFrame,
@@ -186,7 +177,6 @@ pub struct ArenaModel {
     resources: Option<PathBuf>,
     scenario: String,
     seed: i32,
-    free: bool,
     wheels: (f64, f64),
     world: Option<World>,
     frame: SensorFrame,
@@ -211,7 +201,6 @@ impl ArenaModel {
             resources: resources.map(Path::to_path_buf),
             scenario: scenario.into(),
             seed: 1,
-            free: false,
             wheels: (0.0, 0.0),
             world: None,
             frame,
@@ -275,7 +264,6 @@ impl Model for ArenaModel {
         match vr {
             v if v == i.scenario => Value::String(self.scenario.clone()),
             v if v == i.seed => Value::Integer(self.seed),
-            v if v == i.free => Value::Boolean(self.free),
             v if v == i.wheel_left => Value::Real(self.wheels.0),
             v if v == i.wheel_right => Value::Real(self.wheels.1),
             v if v >= i.proximity && v < i.light => {
@@ -295,7 +283,6 @@ impl Model for ArenaModel {
         match (vr, v) {
             (k, Value::String(s)) if k == i.scenario => self.scenario = s,
             (k, Value::Integer(n)) if k == i.seed => self.seed = n,
-            (k, Value::Boolean(b)) if k == i.free => self.free = b,
             (k, Value::Real(x)) if k == i.wheel_left => self.wheels.0 = x,
             (k, Value::Real(x)) if k == i.wheel_right => self.wheels.1 = x,
             (k, _) if k < i.end => return Err(format!("variable {k} cannot be set")),
@@ -317,17 +304,12 @@ impl Model for ArenaModel {
 
     fn do_step(&mut self, _t: f64, h: f64) -> Result<(), String> {
         let w = self.world.as_mut().ok_or("not initialised")?;
-        if self.free && self.frame.collision {
-            w.free();
-            self.collided = false;
-        } else {
-            let n = ((h / w.body.dt).round() as usize).max(1);
-            let mut hit = false;
-            for _ in 0..n {
-                hit |= w.drive(self.wheels.0, self.wheels.1);
-            }
-            self.collided = hit;
+        let n = ((h / w.body.dt).round() as usize).max(1);
+        let mut hit = false;
+        for _ in 0..n {
+            hit |= w.drive(self.wheels.0, self.wheels.1);
         }
+        self.collided = hit;
         self.sense();
         Ok(())
     }
@@ -336,7 +318,6 @@ impl Model for ArenaModel {
         serde_json::to_vec(&Saved {
             scenario: self.scenario.clone(),
             seed: self.seed,
-            free: self.free,
             wheels: self.wheels,
             world: self.world.clone(),
             frame: self.frame.clone(),
@@ -356,7 +337,6 @@ impl Model for ArenaModel {
         }
         self.scenario = s.scenario;
         self.seed = s.seed;
-        self.free = s.free;
         self.wheels = s.wheels;
         self.world = s.world;
         self.frame = s.frame;

@@ -4,7 +4,10 @@
 
 use crate::model::{Description, Model};
 use crate::vars::{Header, Value, Var};
-use operant_core::{Controller, MotorCommand, Params, SensorFrame, SensorLayout, Snapshot, Wheels};
+use operant_core::{
+    Controller, MotorCommand, Params, Phase, SensorFrame, SensorLayout, Snapshot, TrainStep,
+    Trainer, TrainingConfig, Wheels,
+};
 use operant_sim::Body;
 use serde::{Deserialize, Serialize};
 use std::path::Path;
@@ -32,6 +35,17 @@ pub fn body(name: &str) -> Body {
 /// Core's `Params` flattened to (name, value): the FMU's parameters, derived
 /// from the serde type so that they cannot drift from it.
 pub fn param_values(p: &Params) -> Vec<(String, Value)> {
+    flatten("", &serde_json::to_value(p).unwrap_or_default())
+}
+
+/// Section 5's protocol settings as `training.*` parameters (the rear CSs
+/// are the body's, not a parameter).
+pub fn training_values(t: &TrainingConfig) -> Vec<(String, Value)> {
+    flatten("training", &serde_json::to_value(t).unwrap_or_default())
+}
+
+/// A serde value flattened to (dotted name, scalar value); lists are left out.
+fn flatten(prefix: &str, v: &serde_json::Value) -> Vec<(String, Value)> {
     fn walk(prefix: &str, v: &serde_json::Value, out: &mut Vec<(String, Value)>) {
         match v {
             serde_json::Value::Object(m) => {
@@ -57,11 +71,12 @@ pub fn param_values(p: &Params) -> Vec<(String, Value)> {
         }
     }
     let mut out = Vec::new();
-    walk("", &serde_json::to_value(p).unwrap_or_default(), &mut out);
+    walk(prefix, v, &mut out);
     out
 }
 
-fn params_from(values: &[(String, Value)]) -> Result<Params, String> {
+/// (name, value) pairs back to a JSON object, `group.field` names nested.
+fn unflatten<'a>(values: impl Iterator<Item = &'a (String, Value)>) -> serde_json::Value {
     let mut root = serde_json::Map::new();
     for (name, v) in values {
         let j = match v {
@@ -84,10 +99,45 @@ fn params_from(values: &[(String, Value)]) -> Result<Params, String> {
             }
         }
     }
-    let p: Params =
-        serde_json::from_value(serde_json::Value::Object(root)).map_err(|e| e.to_string())?;
+    serde_json::Value::Object(root)
+}
+
+fn params_from(values: &[(String, Value)]) -> Result<Params, String> {
+    let p: Params = serde_json::from_value(unflatten(values.iter())).map_err(|e| e.to_string())?;
     p.validate().map_err(|e| e.to_string())?;
     Ok(p)
+}
+
+/// The protocol's settings from the `training.*` parameters and the body's rear CSs.
+fn training_from(values: &[(String, Value)], rear: &[usize]) -> Result<TrainingConfig, String> {
+    let mut v = unflatten(values.iter());
+    let t = v
+        .get_mut("training")
+        .and_then(|t| t.as_object_mut())
+        .ok_or("no training parameters")?;
+    t.insert("rear".into(), serde_json::json!(rear));
+    serde_json::from_value(t.clone().into()).map_err(|e| format!("training: {e}"))
+}
+
+/// The controller FMUs' training defaults for `body_name`: the links' explore
+/// protocol (each node executed in turn, one way round the map) with a node
+/// on until the variant's default arena's diagonal is crossed, as
+/// `operant experiment learning-curve --all-sensors --explore` trains.
+pub fn training_defaults(body_name: &str) -> TrainingConfig {
+    let b = body(body_name);
+    let arena = crate::arena::VARIANTS
+        .iter()
+        .find(|v| v.1 == body_name)
+        .and_then(|v| operant_sim::Scenario::builtin(v.2));
+    let steps = arena.map_or(200, |sc| operant_sim::training::diagonal_steps(&b, &sc));
+    operant_sim::training::config(
+        &b,
+        operant_core::Order::Explore,
+        steps,
+        true,
+        operant_core::Manoeuvre::Sensed,
+        1,
+    )
 }
 
 /// Where each group of variables starts in the table.
@@ -95,12 +145,15 @@ fn params_from(values: &[(String, Value)]) -> Result<Params, String> {
 struct Layout {
     params: usize,
     learning: usize,
+    training: usize,
     proximity: usize,
     light: usize,
     collision: usize,
     target_angle: usize,
     explore_node: usize,
+    train: usize,
     outputs: usize,
+    training_out: usize,
     end: usize,
 }
 
@@ -120,6 +173,17 @@ fn table(body_name: &str) -> (Vec<Var>, Layout, SensorLayout, Wheels) {
         )
         .tunable(),
     );
+    let training = v.len();
+    for (n, val) in training_values(&training_defaults(body_name)) {
+        v.push(
+            Var::parameter(
+                &n,
+                val,
+                "section 5's training protocol (operant_core::TrainingConfig field), used while `train` is true",
+            )
+            .tunable(),
+        );
+    }
     let proximity = v.len();
     for (i, pol) in layout.proximity.iter().enumerate() {
         let (unit, what) = match pol {
@@ -170,6 +234,12 @@ fn table(body_name: &str) -> (Vec<Var>, Layout, SensorLayout, Wheels) {
         )
         .range(Some(-1.0), Some(f64::from(i32::MAX))),
     );
+    let train = v.len();
+    v.push(Var::input(
+        "train",
+        Value::Boolean(false),
+        "section 5's training protocol run by the FMU: while true the wheel outputs carry the turned-on node or the get-free manoeuvre; the importer only feeds the sensors and the collision flag",
+    ));
     let outputs = v.len();
     v.push(
         Var::output(
@@ -201,18 +271,42 @@ fn table(body_name: &str) -> (Vec<Var>, Layout, SensorLayout, Wheels) {
         Value::Real(0.0),
         "hunger signal (section 4.3; 1 when the cycle is off)",
     ));
+    let training_out = v.len();
+    v.push(Var::output(
+        "training_phase",
+        Value::Integer(-1),
+        "the training protocol's phase this step: 0 node on, 1 backing, 2 turning, 3 done (its collisions reached), -1 not training",
+    ));
+    v.push(Var::output(
+        "training_node",
+        Value::Integer(0),
+        "the node the training protocol turned on (or last turned on)",
+    ));
+    v.push(Var::output(
+        "training_collisions",
+        Value::Integer(0),
+        "training collisions so far (UCS onsets with a node on)",
+    ));
+    v.push(Var::output(
+        "manoeuvre_contacts",
+        Value::Integer(0),
+        "steps in contact during the get-free manoeuvre so far (never training collisions)",
+    ));
     let end = v.len();
     (
         v,
         Layout {
             params,
             learning: params,
+            training,
             proximity,
             light,
             collision,
             target_angle,
             explore_node,
+            train,
             outputs,
+            training_out,
             end,
         },
         layout,
@@ -260,6 +354,10 @@ struct Saved {
     explore_node: i32,
     out: MotorCommand,
     controller: Option<Snapshot>,
+    training: Vec<(String, SavedValue)>,
+    train: bool,
+    trainer: Option<Trainer>,
+    phase: i32,
 }
 
 #[derive(Serialize, Deserialize)]
@@ -304,6 +402,21 @@ pub struct ControllerModel {
     out: MotorCommand,
     ctl: Option<Controller>,
     start: Option<Snapshot>,
+    training: Vec<(String, Value)>,
+    rear: Vec<usize>,
+    train: bool,
+    trainer: Option<Trainer>,
+    /// `training_phase`: -1 when the last step was not a training step.
+    phase: i32,
+}
+
+fn phase_code(p: Phase) -> i32 {
+    match p {
+        Phase::Node => 0,
+        Phase::Backing => 1,
+        Phase::Turning => 2,
+        Phase::Done => 3,
+    }
 }
 
 impl ControllerModel {
@@ -332,6 +445,7 @@ impl ControllerModel {
             collision: false,
             target_angle: 0.0,
         };
+        let defaults = training_defaults(body_name);
         Ok(Self {
             idx,
             layout,
@@ -343,6 +457,11 @@ impl ControllerModel {
             out: MotorCommand::default(),
             ctl: None,
             start,
+            training: training_values(&defaults),
+            rear: defaults.rear,
+            train: false,
+            trainer: None,
+            phase: -1,
         })
     }
 }
@@ -353,6 +472,7 @@ impl Model for ControllerModel {
         match vr {
             v if v < i.params => self.params[v].1.clone(),
             v if v == i.learning => Value::Boolean(self.learning),
+            v if v >= i.training && v < i.proximity => self.training[v - i.training].1.clone(),
             v if v >= i.proximity && v < i.light => {
                 Value::Real(self.frame.proximity[v - i.proximity])
             }
@@ -360,13 +480,28 @@ impl Model for ControllerModel {
             v if v == i.collision => Value::Boolean(self.frame.collision),
             v if v == i.target_angle => Value::Real(self.frame.target_angle),
             v if v == i.explore_node => Value::Integer(self.explore_node),
+            v if v == i.train => Value::Boolean(self.train),
+            v if v == i.training_out => Value::Integer(self.phase),
+            v if v > i.training_out => {
+                let (node, c) = self
+                    .trainer
+                    .as_ref()
+                    .map_or((0, Default::default()), |t| (t.node(), t.counts()));
+                let n = match v - i.training_out {
+                    1 => node as u64,
+                    2 => c.training_collisions,
+                    _ => c.manoeuvre_contacts,
+                };
+                Value::Integer(i32::try_from(n).unwrap_or(i32::MAX))
+            }
             v if v == i.outputs => Value::Real(self.out.omega),
             v if v == i.outputs + 1 => Value::Real(self.out.wheel_left),
             v if v == i.outputs + 2 => Value::Real(self.out.wheel_right),
             v if v == i.outputs + 3 => Value::Integer(self.out.winner as i32),
             v if v == i.outputs + 4 => Value::Real(self.out.fear),
             v if v == i.outputs + 5 => Value::Real(self.out.pleasure),
-            _ => Value::Real(self.out.hunger),
+            v if v == i.outputs + 6 => Value::Real(self.out.hunger),
+            _ => Value::Real(0.0),
         }
     }
 
@@ -379,6 +514,16 @@ impl Model for ControllerModel {
                     self.params[k].1 = old;
                     return Err(format!("{}: {e}", self.params[k].0));
                 }
+            }
+            (k, v) if k >= i.training && k < i.proximity => {
+                let j = k - i.training;
+                let old = std::mem::replace(&mut self.training[j].1, v);
+                if let Err(e) = training_from(&self.training, &self.rear) {
+                    self.training[j].1 = old;
+                    return Err(format!("{}: {e}", self.training[j].0));
+                }
+                // New settings take effect from the next training step.
+                self.trainer = None;
             }
             (k, Value::Boolean(b)) if k == i.learning => {
                 self.learning = b;
@@ -395,6 +540,7 @@ impl Model for ControllerModel {
             (k, Value::Boolean(b)) if k == i.collision => self.frame.collision = b,
             (k, Value::Real(x)) if k == i.target_angle => self.frame.target_angle = x,
             (k, Value::Integer(n)) if k == i.explore_node => self.explore_node = n,
+            (k, Value::Boolean(b)) if k == i.train => self.train = b,
             (k, _) if k < i.end => return Err(format!("variable {k} cannot be set")),
             (k, _) => return Err(format!("no variable {k}")),
         }
@@ -415,8 +561,29 @@ impl Model for ControllerModel {
         Ok(())
     }
 
-    fn do_step(&mut self, _t: f64, _h: f64) -> Result<(), String> {
+    fn do_step(&mut self, _t: f64, h: f64) -> Result<(), String> {
         let c = self.ctl.as_mut().ok_or("not initialised")?;
+        if self.train {
+            if self.explore_node >= 0 {
+                return Err(
+                    "train and explore_node together: the protocol turns its own nodes on \
+                     (set explore_node to -1)"
+                        .into(),
+                );
+            }
+            // The protocol counts its times in steps of the first training
+            // doStep's size (the control period).
+            if self.trainer.is_none() {
+                let cfg = training_from(&self.training, &self.rear)?;
+                self.trainer = Some(Trainer::new(cfg, c, h).map_err(|e| e.to_string())?);
+            }
+            let t = self.trainer.as_mut().ok_or("no trainer")?;
+            let s: TrainStep = t.step(c, &self.frame).map_err(|e| e.to_string())?;
+            self.out = s.cmd;
+            self.phase = phase_code(s.phase);
+            return Ok(());
+        }
+        self.phase = -1;
         let cmd = match usize::try_from(self.explore_node) {
             Ok(k) => c.step_node(&self.frame, k),
             Err(_) => c.step(&self.frame),
@@ -438,6 +605,14 @@ impl Model for ControllerModel {
             explore_node: self.explore_node,
             out: self.out,
             controller: self.ctl.as_ref().map(Controller::snapshot),
+            training: self
+                .training
+                .iter()
+                .map(|(n, v)| (n.clone(), SavedValue::from(v)))
+                .collect(),
+            train: self.train,
+            trainer: self.trainer.clone(),
+            phase: self.phase,
         };
         serde_json::to_vec(&s).map_err(|e| e.to_string())
     }
@@ -464,8 +639,15 @@ impl Model for ControllerModel {
         self.learning = s.learning;
         self.frame = s.frame;
         self.explore_node = s.explore_node;
+        let training: Vec<(String, Value)> =
+            s.training.into_iter().map(|(n, v)| (n, v.into())).collect();
+        training_from(&training, &self.rear).map_err(|e| format!("saved state: {e}"))?;
         self.out = s.out;
         self.ctl = ctl;
+        self.training = training;
+        self.train = s.train;
+        self.trainer = s.trainer;
+        self.phase = s.phase;
         Ok(())
     }
 }

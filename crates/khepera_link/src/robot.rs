@@ -153,6 +153,17 @@ impl Khepera {
 }
 
 impl Robot for Khepera {
+    /// IR sensors 6 and 7 face backwards (PROTOCOLS.md section 1's layout).
+    fn rear_css(&self) -> Vec<usize> {
+        self.cfg
+            .proximity
+            .iter()
+            .enumerate()
+            .filter(|&(_, &i)| i >= 6)
+            .map(|(k, _)| k)
+            .collect()
+    }
+
     fn layout(&self) -> (SensorLayout, Wheels) {
         (
             SensorLayout {

@@ -2,7 +2,7 @@
 //! remotely in an operant-zenoh service (`--zenoh`), on its key space.
 
 use crate::LinkError;
-use operant_core::{Controller, SensorFrame, Snapshot};
+use operant_core::{Controller, Phase, SensorFrame, Snapshot, Trainer, TrainingConfig};
 
 /// What the loop needs back from a controller step.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -15,6 +15,28 @@ pub struct Command {
     pub omega: f64,
     /// The collision UCS fired (its onset).
     pub collision_ucs: Option<bool>,
+}
+
+/// Section 5's protocol as the loop asks for it.
+#[derive(Debug, Clone, PartialEq)]
+pub struct TrainSpec {
+    /// The protocol's settings.
+    pub config: TrainingConfig,
+    /// The loop's control period, s.
+    pub period: f64,
+}
+
+/// One cycle of the protocol.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Trained {
+    /// What to drive.
+    pub cmd: Command,
+    /// The phase the cycle ran in.
+    pub phase: Phase,
+    /// This frame was a training collision.
+    pub training_collision: bool,
+    /// This frame was a contact during the get-free manoeuvre.
+    pub manoeuvre_contact: bool,
 }
 
 /// The controller.
@@ -54,6 +76,46 @@ impl Brain {
             }
             #[cfg(feature = "zenoh")]
             Brain::Remote(r) => r.step(frame, node),
+        }
+    }
+
+    /// One cycle of section 5's training protocol: embedded, `trainer` (made
+    /// from `spec` on the first cycle) steps the controller; remote, the
+    /// service runs it (the first frame asks for it).
+    pub fn train(
+        &mut self,
+        frame: &SensorFrame,
+        spec: &TrainSpec,
+        trainer: &mut Option<Trainer>,
+    ) -> Result<Trained, LinkError> {
+        match self {
+            Brain::Embedded(c) => {
+                if trainer.is_none() {
+                    *trainer = Some(
+                        Trainer::new(spec.config.clone(), c, spec.period)
+                            .map_err(|e| LinkError::Config(e.to_string()))?,
+                    );
+                }
+                let t = trainer
+                    .as_mut()
+                    .ok_or(LinkError::Config("no trainer".into()))?;
+                let s = t
+                    .step(c, frame)
+                    .map_err(|e| LinkError::Config(format!("controller: {e}")))?;
+                Ok(Trained {
+                    cmd: Command {
+                        left: s.cmd.wheel_left,
+                        right: s.cmd.wheel_right,
+                        omega: s.cmd.omega,
+                        collision_ucs: Some(s.training_collision),
+                    },
+                    phase: s.phase,
+                    training_collision: s.training_collision,
+                    manoeuvre_contact: s.manoeuvre_contact,
+                })
+            }
+            #[cfg(feature = "zenoh")]
+            Brain::Remote(r) => r.train(frame, spec),
         }
     }
 

@@ -4,12 +4,12 @@
 //! a link error, a timeout), send a stop last and say why.
 
 use crate::LinkError;
-use crate::behaviour::{ExploreConfig, Plan, State};
-use crate::brain::Brain;
+use crate::behaviour::{Plan, State};
+use crate::brain::{Brain, TrainSpec};
 use crate::options::LinkArgs;
 use crate::robot::{Reading, Robot};
 use crate::stats::{Series, Summary};
-use operant_core::{Controller, Params, SensorFrame};
+use operant_core::{Controller, Params, SensorFrame, TrainingConfig};
 use std::sync::Arc;
 use std::sync::atomic::{AtomicBool, Ordering};
 use std::time::{Duration, Instant};
@@ -21,7 +21,8 @@ pub struct Defaults {
     pub name: &'static str,
     /// Control period.
     pub period: Duration,
-    /// Explore: distance backed off after a collision, m (the simulator's: a body diameter).
+    /// Explore: the longest backing after a collision, m (the simulator's:
+    /// a body diameter); the sensed manoeuvre stops sooner once clear.
     pub escape_back: f64,
     /// Explore: seconds a node stays on without a collision.
     pub node_time: f64,
@@ -206,6 +207,7 @@ pub fn run(robot: &mut dyn Robot, args: &LinkArgs, d: &Defaults, signals: &Signa
         collision_cycles: 0,
         collision_events: 0,
         training_collisions: 0,
+        manoeuvre_contacts: 0,
         wire: Default::default(),
         bytes_per_cycle: 0.0,
         cause: String::new(),
@@ -256,16 +258,19 @@ fn cycles(
     let (_, wheels) = robot.layout();
     let tick = period.as_secs_f64().max(1e-3);
     let speed = wheels.cruise_speed.abs().max(1e-3);
-    let explore = ExploreConfig {
-        node_cycles: (args.node_time.unwrap_or(d.node_time) / tick).ceil() as usize,
-        back_cycles: (args.escape_back.unwrap_or(d.escape_back) / (speed * tick)).ceil() as usize,
-        // Turning in place at +-speed: omega = 2 speed / base.
-        half_turn_cycles: (std::f64::consts::PI / (2.0 * speed / wheels.base * tick)).ceil()
-            as usize,
-        speed,
-        seed: args.seed,
+    let back = args.escape_back.unwrap_or(d.escape_back) / speed;
+    let spec = TrainSpec {
+        config: TrainingConfig {
+            back_max: back,
+            back_time: back,
+            rear: robot.rear_css(),
+            seed: args.seed,
+            ..TrainingConfig::explore(args.node_time.unwrap_or(d.node_time))
+        },
+        period: tick,
     };
-    let mut state = State::new(behaviour, explore, brain.nodes(), args.goal_tolerance);
+    let mut trainer = None;
+    let mut state = State::new(behaviour, args.goal_tolerance);
     let mut reading = Reading::default();
     let mut frame = SensorFrame::default();
     let (mut periods, mut busy) = (Series::default(), Series::default());
@@ -298,27 +303,33 @@ fn cycles(
         s.collision_cycles += u64::from(reading.collision);
         s.collision_events += u64::from(reading.collision && !last_collision);
         last_collision = reading.collision;
+        frame.proximity.clone_from(&reading.proximity);
+        frame.light.clone_from(&reading.light);
+        frame.collision = reading.collision;
         let wheels_out = match state.plan(&reading) {
             Err(e) => break Cause::Error(LinkError::Config(e)),
             Ok(Plan::Done) => break Cause::Finished("goal reached".into()),
-            Ok(Plan::Move(l, r)) => (l, r),
-            Ok(Plan::Control {
-                target_angle,
-                node,
-                escape,
-            }) => {
-                frame.proximity.clone_from(&reading.proximity);
-                frame.light.clone_from(&reading.light);
-                frame.collision = reading.collision;
+            Ok(Plan::Train) => {
+                frame.target_angle = 0.0;
+                match brain.train(&frame, &spec, &mut trainer) {
+                    Ok(t) => {
+                        s.training_collisions += u64::from(t.training_collision);
+                        s.manoeuvre_contacts += u64::from(t.manoeuvre_contact);
+                        (t.cmd.left, t.cmd.right)
+                    }
+                    Err(e) => break Cause::Error(e),
+                }
+            }
+            Ok(Plan::Control { target_angle }) => {
                 frame.target_angle = target_angle;
-                let c = match brain.step(&frame, node) {
+                let c = match brain.step(&frame, None) {
                     Ok(c) => c,
                     Err(e) => break Cause::Error(e),
                 };
                 let ucs = c.collision_ucs.unwrap_or(frame.collision && !last_seen);
                 s.training_collisions += u64::from(ucs);
                 last_seen = frame.collision;
-                escape.unwrap_or((c.left, c.right))
+                (c.left, c.right)
             }
         };
         let sent = if args.dry_run {

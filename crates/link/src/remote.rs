@@ -4,9 +4,9 @@
 //! through the `control` queryable.
 
 use crate::LinkError;
-use crate::brain::Command;
+use crate::brain::{Command, TrainSpec, Trained};
 use operant_core::{SensorFrame, SensorLayout, Wheels};
-use operant_zenoh::messages::{LayoutDecl, Sense};
+use operant_zenoh::messages::{LayoutDecl, Sense, TrainRequest};
 use operant_zenoh::net::Options;
 use operant_zenoh::robot::Client;
 
@@ -19,6 +19,8 @@ pub struct Remote {
     time: f64,
     /// Learning on or off, sent once the service knows the robot (after its first frame).
     learning: Option<bool>,
+    /// Training collisions the service has counted (its protocol's).
+    trained: Option<u64>,
 }
 
 impl Remote {
@@ -39,7 +41,19 @@ impl Remote {
             nodes,
             time: 0.0,
             learning: None,
+            trained: None,
         })
+    }
+
+    fn exchange(&mut self, mut sense: Sense) -> Result<operant_zenoh::messages::Cmd, LinkError> {
+        self.time += 1.0;
+        sense.time = self.time;
+        sense.layout = self.declare.take();
+        let c = self.client.exchange(sense).map_err(LinkError::Remote)?;
+        if let Some(on) = self.learning.take() {
+            self.send_learning(on)?;
+        }
+        Ok(c)
     }
 
     pub(crate) fn step(
@@ -47,26 +61,50 @@ impl Remote {
         f: &SensorFrame,
         node: Option<usize>,
     ) -> Result<Command, LinkError> {
-        self.time += 1.0;
-        let sense = Sense {
-            seq: 0,
-            time: self.time,
-            proximity: f.proximity.clone(),
-            light: f.light.clone(),
-            collision: f.collision,
-            target_angle: f.target_angle,
-            explore_node: node,
-            layout: self.declare.take(),
-        };
-        let c = self.client.exchange(sense).map_err(LinkError::Remote)?;
-        if let Some(on) = self.learning.take() {
-            self.send_learning(on)?;
-        }
+        let mut sense = Sense::from_frame(f);
+        sense.explore_node = node;
+        let c = self.exchange(sense)?;
         Ok(Command {
             left: c.wheel_left,
             right: c.wheel_right,
             omega: c.omega,
             collision_ucs: None,
+        })
+    }
+
+    /// One cycle of the service's training protocol (the first asks for it).
+    pub(crate) fn train(
+        &mut self,
+        f: &SensorFrame,
+        spec: &TrainSpec,
+    ) -> Result<Trained, LinkError> {
+        let mut sense = Sense::from_frame(f);
+        if self.trained.is_none() {
+            sense.train = Some(TrainRequest {
+                period: spec.period,
+                config: spec.config.clone(),
+            });
+        }
+        let c = self.exchange(sense)?;
+        let t = c.training.ok_or_else(|| {
+            LinkError::Remote(
+                "the service answered a training frame without its training state".into(),
+            )
+        })?;
+        let before = self.trained.replace(t.training_collisions).unwrap_or(0);
+        let training_collision = t.training_collisions > before;
+        Ok(Trained {
+            cmd: Command {
+                left: c.wheel_left,
+                right: c.wheel_right,
+                omega: c.omega,
+                collision_ucs: Some(training_collision),
+            },
+            phase: t.phase,
+            training_collision,
+            manoeuvre_contact: f.collision
+                && !training_collision
+                && t.phase != operant_core::Phase::Node,
         })
     }
 

@@ -47,6 +47,12 @@ pub struct WireCounters {
 pub trait Robot {
     /// Its CSs (each one's polarity) and wheel geometry: all the controller knows of it.
     fn layout(&self) -> (SensorLayout, Wheels);
+    /// The proximity CSs (indices into the layout's) that face backwards:
+    /// explore's get-free manoeuvre stops backing when one reads nearer.
+    /// The controller never sees this. Default: none.
+    fn rear_css(&self) -> Vec<usize> {
+        Vec::new()
+    }
     /// Read one frame into `r`.
     fn read(&mut self, r: &mut Reading) -> Result<(), LinkError>;
     /// Apply wheel speeds (m/s, left and right).

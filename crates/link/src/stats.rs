@@ -81,6 +81,8 @@ pub struct Summary {
     /// Collision UCS events the controller learned from (onsets among the
     /// frames it was given): what `--collisions` and section 5 count.
     pub training_collisions: u64,
+    /// Cycles in contact during explore's get-free manoeuvre (never training collisions).
+    pub manoeuvre_contacts: u64,
     /// Wire counters.
     pub wire: WireCounters,
     /// (bytes out + bytes in) per cycle.

@@ -3,7 +3,7 @@
 //! Environment: `SEED` (first seed, 1), `NODE_LIMIT` (steps per node, 0: 1 s),
 //! `FORCED` (training executes the node), `LIGHTS` (keep the Khepera's light
 //! CSs), `ALL` (every sensor of the body), `EXPLORE` (the links' explore
-//! protocol, `Config::explore`), `SUMMARY` (a one-line count of trials meeting the bars), `AT=K` (each
+//! protocol, `Config::explore`), `BLIND` (the blind get-free manoeuvre), `SUMMARY` (a one-line count of trials meeting the bars), `AT=K` (each
 //! trial's collision steps at K training collisions).
 use operant_sim::{Body, Scenario, fig12, learning_curve};
 fn main() {
@@ -44,6 +44,11 @@ fn main() {
             .ok()
             .and_then(|s| s.parse().ok())
             .unwrap_or(0),
+        manoeuvre: if std::env::var("BLIND").is_ok() {
+            operant_sim::training::Manoeuvre::Blind
+        } else {
+            operant_sim::training::Manoeuvre::Sensed
+        },
         ..Default::default()
     };
     let cfg = if std::env::var("EXPLORE").is_ok() {

@@ -20,7 +20,14 @@ fn run(order: Order, steps: usize) -> Vec<(Phase, usize, f64)> {
     world.pose.x = 10.0;
     world.pose.y = 10.0;
     let executed = order == Order::Explore;
-    let cfg = config(&body, order, node_time_limit(&body), executed, Manoeuvre::Sensed, 3);
+    let cfg = config(
+        &body,
+        order,
+        node_time_limit(&body),
+        executed,
+        Manoeuvre::Sensed,
+        3,
+    );
     let mut ex = Explorer::new(&ctl, &body, cfg).unwrap();
     (0..steps)
         .map(|_| {
@@ -107,7 +114,10 @@ fn a_node_that_times_out_hands_over_at_a_fresh_heading_turned_through_the_physic
         // Whole control periods and a little wheel slip: within 10 degrees.
         assert!((80.0..=190.0).contains(t), "turned {t:.0} deg: {r:?}");
     }
-    assert!(turns.iter().any(|&t| t < 135.0) && turns.iter().any(|&t| t > 135.0), "{turns:?}");
+    assert!(
+        turns.iter().any(|&t| t < 135.0) && turns.iter().any(|&t| t > 135.0),
+        "{turns:?}"
+    );
     for x in r.iter().filter(|x| x.0 == Phase::Node) {
         assert!(x.2.to_degrees().abs() < 10.0 * 50.0, "{x:?}");
     }
@@ -120,7 +130,14 @@ fn after_a_training_collision_the_robot_backs_away_through_the_physics_then_turn
     let (layout, wheels) = body.layout();
     let mut ctl = Controller::new(Params::default(), layout, wheels).unwrap();
     let mut world = World::new(body.clone(), &sc, 5);
-    let cfg = config(&body, Order::Brief, node_time_limit(&body), false, Manoeuvre::Sensed, 5);
+    let cfg = config(
+        &body,
+        Order::Brief,
+        node_time_limit(&body),
+        false,
+        Manoeuvre::Sensed,
+        5,
+    );
     let mut ex = Explorer::new(&ctl, &body, cfg).unwrap();
     let mut hit = None;
     for _ in 0..20_000 {
@@ -132,21 +149,27 @@ fn after_a_training_collision_the_robot_backs_away_through_the_physics_then_turn
         }
     }
     let at = hit.expect("the untrained robot meets an obstacle");
-    let mut clearance = world.clearance(operant_sim::geometry::V2::new(at.x, at.y));
+    let mut gone = 0.0;
     let mut phases = vec![];
     loop {
         let o = ex.step(&mut ctl, &mut world);
         phases.push(o.phase);
         if o.phase == Phase::Backing {
-            let c = world.clearance(operant_sim::geometry::V2::new(world.pose.x, world.pose.y));
-            assert!(c >= clearance - 1e-9, "backing moves away from the obstacle");
-            clearance = c;
+            // Straight back along the heading, step by step, further each step.
+            let (dx, dy) = (world.pose.x - at.x, world.pose.y - at.y);
+            let ahead = dx * at.theta.cos() + dy * at.theta.sin();
+            assert!(
+                ahead < 0.0 && -ahead > gone,
+                "backing: {ahead} after {gone}"
+            );
+            gone = -ahead;
         }
         if o.phase == Phase::Node {
             break;
         }
         assert!(phases.len() < 200);
     }
+    assert!(gone > 0.01, "backed {gone} m");
     assert_eq!(phases[0], Phase::Backing);
     assert!(phases.contains(&Phase::Turning));
     assert_eq!(ex.trainer.counts().training_collisions, 1);

@@ -83,8 +83,8 @@ impl Robot {
 
     /// Start (or restart) the protocol.
     fn train(&mut self, req: TrainRequest) -> Result<(), String> {
-        let t = Trainer::new(req.config.clone(), &self.ctl, req.period)
-            .map_err(|e| e.to_string())?;
+        let t =
+            Trainer::new(req.config.clone(), &self.ctl, req.period).map_err(|e| e.to_string())?;
         self.trainer = Some((req, t));
         Ok(())
     }

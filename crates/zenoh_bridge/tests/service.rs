@@ -212,7 +212,10 @@ fn a_robot_that_asks_to_be_trained_gets_the_protocols_nodes_and_manoeuvre_and_on
     }));
     let c = cmd_of(s.on_sense("t1", &first, 0.0));
     let t = c.training.expect("training state in the command");
-    assert_eq!((t.phase, t.node, t.training_collisions), (operant_core::Phase::Node, 0, 0));
+    assert_eq!(
+        (t.phase, t.node, t.training_collisions),
+        (operant_core::Phase::Node, 0, 0)
+    );
     // From here on plain frames: a collision is a training collision and
     // the next frames are the get-free manoeuvre (backing: both wheels back).
     let plain = |seq: u64, collision: bool| {
