@@ -7,7 +7,9 @@
 
 use criterion::{BenchmarkId, Criterion, Throughput, criterion_group, criterion_main};
 use operant_core::equations::{argmax, eq8_gaussian, eq9_map};
-use operant_core::{Controller, Params, Polarity, SensorFrame, SensorLayout, Wheels};
+use operant_core::{
+    Controller, Params, Polarity, SensorFrame, SensorLayout, Trainer, TrainingConfig, Wheels,
+};
 use std::hint::black_box;
 
 fn frames(prox: usize, light: usize, count: usize, steer: bool) -> Vec<SensorFrame> {
@@ -82,6 +84,39 @@ fn bench(c: &mut Criterion) {
     group.finish();
 }
 
+/// Section 5's protocol around the step (`Trainer::step`): the same frames,
+/// the brief order, so cycles are node steps (the controller stepped) and
+/// get-free cycles (not stepped) in the protocol's own mix.
+fn training(c: &mut Criterion) {
+    let mut group = c.benchmark_group("training_step");
+    group.throughput(Throughput::Elements(1));
+    let layout = SensorLayout {
+        proximity: vec![Polarity::Proximity { full_scale: 1023.0 }; 8],
+        light: vec![Polarity::Range { max: 500.0 }; 8],
+    };
+    let mut ctl = Controller::new(Params::default(), layout, Wheels::khepera()).unwrap();
+    let fs = frames(8, 8, 4096, false);
+    for f in fs.iter().cycle().take(20_000) {
+        ctl.step(f).unwrap();
+    }
+    let cfg = TrainingConfig {
+        rear: vec![6, 7],
+        ..TrainingConfig::default()
+    };
+    let mut t = Trainer::new(cfg, &ctl, 0.1).unwrap();
+    let mut i = 0;
+    group.bench_function(
+        BenchmarkId::from_parameter("khepera_16cs_11nodes_brief"),
+        |b| {
+            b.iter(|| {
+                i = (i + 1) & 4095;
+                black_box(t.step(&mut ctl, black_box(&fs[i])).unwrap())
+            })
+        },
+    );
+    group.finish();
+}
+
 /// Same-run baseline: eq 9 alone (the map's multiply-add over CSs x nodes),
 /// the floor any implementation of a step pays.
 fn baseline(c: &mut Criterion) {
@@ -104,5 +139,5 @@ fn baseline(c: &mut Criterion) {
     group.finish();
 }
 
-criterion_group!(benches, bench, baseline);
+criterion_group!(benches, bench, training, baseline);
 criterion_main!(benches);

@@ -53,3 +53,59 @@ fn explore_through_the_zenoh_service_teaches_the_robot_to_avoid_obstacles() {
     let learned = after.iter().filter(|&&a| a * 10 <= before).count();
     assert!(learned >= 2, "untrained {before}, trained {after:?}");
 }
+
+/// The same protocol in two doors: `explore` with the controller embedded
+/// in the link and `explore --zenoh` with the service running it, against
+/// the same lockstep virtual Khepera (seed 21), learn the same state bit for bit.
+#[test]
+fn explore_embedded_and_through_the_service_learn_the_same_state_bit_for_bit() {
+    let (running, client) = serve_loopback(Config {
+        watchdog: 30.0,
+        ..Config::default()
+    })
+    .unwrap();
+    let endpoint = client.connect[0].clone();
+    let dir = tempfile::tempdir().unwrap();
+    let train = ["explore", "--collisions", "15", "--seed", "21"];
+    phase(21, &endpoint, "twin", &train, dir.path());
+    let remote = running.service.lock().unwrap().robots["twin"]
+        .ctl
+        .snapshot();
+    running.stop().unwrap();
+
+    let sim = Peer::start(
+        BIN,
+        dir.path(),
+        "e.json",
+        &["--pty", "--lockstep", "--baud", "0", "--seed", "21"],
+        1,
+    );
+    let weights = dir.path().join("embedded.json");
+    let serial = format!("serial:{}", sim.address);
+    let w = weights.to_str().unwrap();
+    let (code, err) = run(
+        BIN,
+        &[
+            &serial,
+            "--free-run",
+            "--weights",
+            w,
+            &train[0],
+            train[1],
+            train[2],
+            train[3],
+            train[4],
+        ],
+    );
+    sim.finish();
+    assert_eq!(code, 0, "{err}");
+    let embedded = operant_store::load(&weights).unwrap();
+    assert_eq!(
+        serde_json::to_string(&remote).unwrap(),
+        serde_json::to_string(&embedded).unwrap()
+    );
+    assert!(
+        embedded.state.zm_fear.iter().any(|&w| w < 0.0),
+        "it learned"
+    );
+}

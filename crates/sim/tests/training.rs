@@ -182,3 +182,26 @@ fn the_avoidance_layout_has_the_six_front_ir_css_and_no_light() {
     let (full, _) = Body::khepera().layout();
     assert_eq!((full.proximity.len(), full.light.len()), (6, 6));
 }
+
+#[test]
+fn in_the_cluttered_arena_the_sensed_manoeuvre_spends_under_a_tenth_of_training_in_contact() {
+    use operant_sim::learning_curve::{self, Config};
+    let body = Body::khepera().proximity_only();
+    let sc = Scenario::builtin("khepera_cluttered").unwrap();
+    let share = |m: Manoeuvre| {
+        let cfg = Config {
+            trials: 3,
+            max_collisions: 40,
+            manoeuvre: m,
+            ..Config::default()
+        };
+        let (_, trials) = learning_curve::run(&Params::default(), &body, &sc, &cfg);
+        let c: u64 = trials.iter().map(|t| t.counts.manoeuvre_contacts).sum();
+        let n: u64 = trials.iter().map(|t| t.counts.cycles).sum();
+        assert!(trials.iter().all(|t| t.counts.training_collisions == 40));
+        c as f64 / n as f64
+    };
+    let (sensed, blind) = (share(Manoeuvre::Sensed), share(Manoeuvre::Blind));
+    assert!(sensed <= 0.10, "sensed {sensed}");
+    assert!(sensed < blind, "sensed {sensed} against blind {blind}");
+}

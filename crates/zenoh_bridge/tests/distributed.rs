@@ -44,3 +44,58 @@ fn a_sim_robot_learns_to_avoid_obstacles_through_the_service() {
     assert!(st.collisions >= 50 && st.malformed == 0, "{st:?}");
     running.stop().unwrap();
 }
+
+/// Section 5's protocol run by the service for a simulated robot gives, bit
+/// for bit, the learned state the simulator gives when it trains the same
+/// robot (same seed, same settings) itself: one protocol, two doors.
+#[test]
+fn training_through_the_service_learns_what_the_simulator_learns_bit_for_bit() {
+    use operant_core::{Controller, Params};
+    use operant_sim::training::{Explorer, Manoeuvre, Order, config, diagonal_steps};
+    let (running, client_opts) = serve_loopback(Config::default()).unwrap();
+    let body = operant_sim::Body::khepera().all_sensors();
+    let sc = operant_sim::Scenario::builtin("khepera_cluttered").unwrap();
+    let (seed, collisions) = (4, 20);
+    let cfg = config(
+        &body,
+        Order::Explore,
+        diagonal_steps(&body, &sc),
+        true,
+        Manoeuvre::Sensed,
+        seed,
+    );
+    let mut c = Client::open(&client_opts, "twin").unwrap();
+    // Wait until the service answers (its control queryable replies even
+    // before the robot exists), so that no training frame is lost.
+    let ready = (0..50).any(|_| {
+        c.timeout = std::time::Duration::from_millis(200);
+        match c.control("train_off") {
+            Ok(_) => true,
+            Err(e) => e.contains("no robot"),
+        }
+    });
+    assert!(ready, "the service answered");
+    c.timeout = std::time::Duration::from_secs(5);
+    let mut sim = SimRobot::new(body.clone(), &sc, seed, cfg.clone());
+    let steps = sim.train(&mut c, collisions).unwrap();
+    let remote = running.service.lock().unwrap().robots["twin"]
+        .ctl
+        .snapshot();
+    running.stop().unwrap();
+
+    let (layout, wheels) = body.layout();
+    let mut ctl = Controller::new(Params::default(), layout, wheels).unwrap();
+    let mut world = operant_sim::World::new(body.clone(), &sc, seed);
+    let mut ex = Explorer::new(&ctl, &body, cfg).unwrap();
+    let mut direct = 0;
+    while ex.trainer.counts().training_collisions < collisions {
+        ex.step(&mut ctl, &mut world);
+        direct += 1;
+    }
+    assert_eq!(steps, direct, "the same number of protocol cycles");
+    assert_eq!(
+        serde_json::to_string(&remote).unwrap(),
+        serde_json::to_string(&ctl.snapshot()).unwrap()
+    );
+    assert!(remote.state.zm_fear.iter().any(|&w| w < 0.0), "it learned");
+}

@@ -3,6 +3,7 @@
 use super::{Ctx, Robot};
 use crate::plot::{Band, Figure, Path2, Series};
 use crate::report::{Claim, Plot, Report, csv};
+use operant_core::Params;
 use operant_sim::learning_curve::{self, Config, Curve, Point, Trial};
 use operant_sim::{Body, Scenario};
 use std::sync::{Arc, Mutex};
@@ -14,15 +15,20 @@ type Trained = Arc<(Curve, Vec<Trial>)>;
 /// times. Keyed by everything that determines the result; the same inputs give
 /// the same trials bit for bit, so a remembered run is the run.
 pub fn trained(ctx: &Ctx, body: &Body, scenario: &Scenario, cfg: &Config) -> Trained {
+    trained_with(&ctx.params, body, scenario, cfg)
+}
+
+/// `trained` with `params` in place of the context's (the sweep's rows).
+pub fn trained_with(params: &Params, body: &Body, scenario: &Scenario, cfg: &Config) -> Trained {
     static RUNS: Mutex<Vec<(String, Trained)>> = Mutex::new(Vec::new());
-    let key = serde_json::to_string(&(&ctx.params, body, scenario, cfg)).unwrap_or_default();
+    let key = serde_json::to_string(&(params, body, scenario, cfg)).unwrap_or_default();
     let known = |runs: &Vec<(String, Trained)>| {
         runs.iter().find(|(k, _)| *k == key).map(|(_, t)| t.clone())
     };
     if let Some(t) = RUNS.lock().ok().and_then(|r| known(&r)) {
         return t;
     }
-    let t = Arc::new(learning_curve::run(&ctx.params, body, scenario, cfg));
+    let t = Arc::new(learning_curve::run(params, body, scenario, cfg));
     if let Ok(mut runs) = RUNS.lock() {
         runs.push((key, t.clone()));
     }

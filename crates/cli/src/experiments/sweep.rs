@@ -154,7 +154,10 @@ pub fn run(ctx: &Ctx) -> Report {
             cfg
         };
         let body = if var.light_css { &with_lights } else { &body };
-        let (curve, trials) = learning_curve::run(&var.params, body, &scenario, &cfg);
+        // Through the process's memo: the default row and the wander preset's
+        // are the `learning-curve` and `wander` experiments' own runs.
+        let run = super::learning_curve::trained_with(&var.params, body, &scenario, &cfg);
+        let (curve, trials) = (&run.0, &run.1);
         let at = |c: usize| curve.points.iter().find(|p| p.training_collisions == c);
         let sel: Vec<f64> = trials
             .iter()
@@ -177,7 +180,7 @@ pub fn run(ctx: &Ctx) -> Report {
                 .approach
                 .then(|| super::approach::median_reached(&var.params, ctx.seed, ctx.trials)),
         };
-        (row, curve)
+        (row, curve.clone())
     });
     let rows: Vec<Row> = results.iter().map(|r| r.0.clone()).collect();
     let default = &rows[0];
