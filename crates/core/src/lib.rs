@@ -22,6 +22,10 @@
 //! # Ok::<(), operant_core::Error>(())
 //! ```
 //!
+//! [`Trainer`] is section 5's training protocol, the one every door runs:
+//! each cycle's frame in, the controller stepped with a node turned on (or
+//! the sensor-guided get-free manoeuvre), the wheel speeds out.
+//!
 //! No I/O, clocks, threads, global state or randomness: callers pass
 //! everything in, and the same inputs give the same outputs bit for bit.
 //! The only platform knowledge is the [`SensorLayout`] (each CS's polarity and

@@ -1,5 +1,7 @@
 //! `OperantController`: the learning controller as a co-simulation model.
-//! One network cycle (eqs 1-11) per doStep on the inputs set before it.
+//! One network cycle (eqs 1-11) per doStep on the inputs set before it; with
+//! the `train` input true, one cycle of section 5's training protocol (core's
+//! `Trainer`), whose wheel outputs carry the node or the get-free manoeuvre.
 //! Variants differ only in the sensor layout: one row of `VARIANTS` each.
 
 use crate::model::{Description, Model};
@@ -128,16 +130,9 @@ pub fn training_defaults(body_name: &str) -> TrainingConfig {
     let arena = crate::arena::VARIANTS
         .iter()
         .find(|v| v.1 == body_name)
-        .and_then(|v| operant_sim::Scenario::builtin(v.2));
-    let steps = arena.map_or(200, |sc| operant_sim::training::diagonal_steps(&b, &sc));
-    operant_sim::training::config(
-        &b,
-        operant_core::Order::Explore,
-        steps,
-        true,
-        operant_core::Manoeuvre::Sensed,
-        1,
-    )
+        .and_then(|v| operant_sim::Scenario::builtin(v.2))
+        .expect("every variant's arena is built in");
+    operant_sim::training::explore_config(&b, &arena, 1)
 }
 
 /// Where each group of variables starts in the table.

@@ -9,19 +9,18 @@ use operant_zenoh::service::Config;
 const BIN: &str = env!("CARGO_BIN_EXE_khepera-link");
 
 fn phase(seed: u64, endpoint: &str, robot: &str, args: &[&str], dir: &std::path::Path) -> u64 {
+    let zenoh = ["--zenoh", "--robot-id", robot, "--zenoh-connect", endpoint];
+    lockstep(seed, &[&zenoh[..], args].concat(), dir)
+}
+
+/// The link with `args` against a lockstep virtual Khepera of `seed`; the
+/// robot's steps in contact.
+fn lockstep(seed: u64, args: &[&str], dir: &std::path::Path) -> u64 {
     let seed = seed.to_string();
     let sim_args = ["--pty", "--lockstep", "--baud", "0", "--seed", &seed];
     let sim = Peer::start(BIN, dir, "t.json", &sim_args, 1);
     let serial = format!("serial:{}", sim.address);
-    let mut a = vec![
-        serial.as_str(),
-        "--zenoh",
-        "--robot-id",
-        robot,
-        "--zenoh-connect",
-        endpoint,
-        "--free-run",
-    ];
+    let mut a = vec![serial.as_str(), "--free-run"];
     a.extend(args);
     let (code, err) = run(BIN, &a);
     let t = sim.finish();
@@ -73,32 +72,13 @@ fn explore_embedded_and_through_the_service_learn_the_same_state_bit_for_bit() {
         .snapshot();
     running.stop().unwrap();
 
-    let sim = Peer::start(
-        BIN,
-        dir.path(),
-        "e.json",
-        &["--pty", "--lockstep", "--baud", "0", "--seed", "21"],
-        1,
-    );
     let weights = dir.path().join("embedded.json");
-    let serial = format!("serial:{}", sim.address);
     let w = weights.to_str().unwrap();
-    let (code, err) = run(
-        BIN,
-        &[
-            &serial,
-            "--free-run",
-            "--weights",
-            w,
-            &train[0],
-            train[1],
-            train[2],
-            train[3],
-            train[4],
-        ],
+    lockstep(
+        21,
+        &[&["--weights", w][..], &train[..]].concat(),
+        dir.path(),
     );
-    sim.finish();
-    assert_eq!(code, 0, "{err}");
     let embedded = operant_store::load(&weights).unwrap();
     assert_eq!(
         serde_json::to_string(&remote).unwrap(),

@@ -3,7 +3,7 @@
 //! the nodes that turned toward the light. After training, with learning off,
 //! the robot should reach a static light and follow a moving one.
 
-use crate::training::{Driver, Explorer, Manoeuvre, Order, config, diagonal_steps};
+use crate::training::{Driver, light_training};
 use crate::{Body, Scenario, World};
 use operant_core::{Controller, Params};
 use serde::Serialize;
@@ -17,19 +17,7 @@ pub fn train(
     steps: usize,
     seed: u64,
 ) -> (Controller, usize) {
-    let (layout, wheels) = body.layout();
-    let mut ctl = Controller::new(params.clone(), layout, wheels).expect("valid params");
-    let mut world = World::new(body.clone(), scenario, seed);
-    // Short turns: the light must come into view during a node's time.
-    let tc = config(
-        body,
-        Order::Explore,
-        diagonal_steps(body, scenario) / 4,
-        true,
-        Manoeuvre::Sensed,
-        seed,
-    );
-    let mut explorer = Explorer::new(&ctl, body, tc).expect("the bodies' layouts train");
+    let (mut ctl, mut world, mut explorer) = light_training(params, body, scenario, seed);
     let rewards = (0..steps)
         .filter(|_| explorer.step(&mut ctl, &mut world).reward)
         .count();

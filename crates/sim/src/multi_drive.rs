@@ -3,7 +3,7 @@
 //! with learning off is evaluated for collisions and for time near a light.
 
 use crate::approach::light_distance;
-use crate::training::{Driver, Explorer, Manoeuvre, Order, config, diagonal_steps};
+use crate::training::{Driver, light_training};
 use crate::{Body, Scenario, World};
 use operant_core::{Controller, Params};
 use serde::Serialize;
@@ -64,18 +64,7 @@ pub fn run(
     eval_steps: usize,
     seed: u64,
 ) -> (Vec<Checkpoint>, Controller) {
-    let (layout, wheels) = body.layout();
-    let mut ctl = Controller::new(params.clone(), layout, wheels).expect("valid params");
-    let mut world = World::new(body.clone(), scenario, seed);
-    let tc = config(
-        body,
-        Order::Explore,
-        diagonal_steps(body, scenario) / 4,
-        true,
-        Manoeuvre::Sensed,
-        seed,
-    );
-    let mut explorer = Explorer::new(&ctl, body, tc).expect("the bodies' layouts train");
+    let (mut ctl, mut world, mut explorer) = light_training(params, body, scenario, seed);
     let near = 3.0 * body.radius;
     let seeds: Vec<u64> = (0..5).map(|k| seed * 7919 + k).collect();
     let (mut steps, mut collisions, mut rewards) = (0, 0, 0);

@@ -3,7 +3,7 @@
 //! physics, one control period per step, the get-free manoeuvre included.
 
 use crate::{Body, Scenario, World};
-use operant_core::{Controller, MotorCommand, Phase, SensorFrame, Trainer, TrainingConfig};
+use operant_core::{Controller, MotorCommand, Params, Phase, SensorFrame, Trainer, TrainingConfig};
 
 pub use operant_core::training::{Manoeuvre, Order};
 
@@ -51,6 +51,32 @@ pub fn config(
         seed,
         ..TrainingConfig::default()
     }
+}
+
+/// The explore order (each node executed, one way round the map) with a
+/// node on until `scenario`'s diagonal is crossed: the protocol of the
+/// links, of the controller FMUs' `train` and of zenoh's sim-robot.
+pub fn explore_config(body: &Body, scenario: &Scenario, seed: u64) -> TrainingConfig {
+    let steps = diagonal_steps(body, scenario);
+    config(body, Order::Explore, steps, true, Manoeuvre::Sensed, seed)
+}
+
+/// A fresh controller, world and explorer for the light experiments
+/// (approach, multi-drive): the explore order with a quarter of the
+/// diagonal crossing per node, so a light comes into view during a node.
+pub fn light_training(
+    params: &Params,
+    body: &Body,
+    scenario: &Scenario,
+    seed: u64,
+) -> (Controller, World, Explorer) {
+    let (layout, wheels) = body.layout();
+    let ctl = Controller::new(params.clone(), layout, wheels).expect("valid params");
+    let world = World::new(body.clone(), scenario, seed);
+    let steps = diagonal_steps(body, scenario) / 4;
+    let tc = config(body, Order::Explore, steps, true, Manoeuvre::Sensed, seed);
+    let explorer = Explorer::new(&ctl, body, tc).expect("the bodies' layouts train");
+    (ctl, world, explorer)
 }
 
 /// The simulator's turn in place, in cruise speeds (core's default is 1).

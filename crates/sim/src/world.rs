@@ -350,8 +350,11 @@ impl World {
         }
     }
 
-    /// Get free after a collision: back off a body diameter, then turn in
-    /// place through a random angle (`turn_random`).
+    /// Back off a body diameter, then turn in place through a random angle
+    /// (`turn_random`), within one call and without sensing: the recovery of
+    /// the `sim_step` benchmark's Braitenberg robot, kept so that its numbers
+    /// stay comparable. Training gets free through core's `Trainer`, step by
+    /// step (`training::Explorer`).
     pub fn free(&mut self) {
         let v = self.body.cruise_speed.abs().max(1e-3);
         let back = (2.0 * self.body.radius / (v * self.body.dt)).ceil() as usize;

@@ -168,15 +168,7 @@ fn run(cli: Cli) -> Result<(), String> {
             // The explore order, each node executed until the arena's
             // diagonal is crossed: with the light CSs in the layout, the
             // brief order learns worse (README, "The light-noise reward").
-            let steps = operant_sim::training::diagonal_steps(&b, &sc);
-            let config = operant_sim::training::config(
-                &b,
-                operant_sim::training::Order::Explore,
-                steps,
-                true,
-                operant_sim::training::Manoeuvre::Sensed,
-                seed,
-            );
+            let config = operant_sim::training::explore_config(&b, &sc, seed);
             let mut sim = SimRobot::new(b, &sc, seed, config);
             let r = evaluate_train_evaluate(&mut c, &mut sim, train, eval);
             let _ = c.control("learn_on");

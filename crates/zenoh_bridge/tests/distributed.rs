@@ -12,15 +12,7 @@ fn a_sim_robot_learns_to_avoid_obstacles_through_the_service() {
     let sc = operant_sim::Scenario::builtin("khepera_cluttered").unwrap();
     let mut c = Client::open(&client_opts, "k1").unwrap();
     // Subscriptions take a moment to reach the other side.
-    let steps = operant_sim::training::diagonal_steps(&body, &sc);
-    let config = operant_sim::training::config(
-        &body,
-        operant_sim::training::Order::Explore,
-        steps,
-        true,
-        operant_sim::training::Manoeuvre::Sensed,
-        1,
-    );
+    let config = operant_sim::training::explore_config(&body, &sc, 1);
     let mut sim = SimRobot::new(body, &sc, 1, config);
     let mut ready = false;
     for _ in 0..50 {
@@ -51,19 +43,12 @@ fn a_sim_robot_learns_to_avoid_obstacles_through_the_service() {
 #[test]
 fn training_through_the_service_learns_what_the_simulator_learns_bit_for_bit() {
     use operant_core::{Controller, Params};
-    use operant_sim::training::{Explorer, Manoeuvre, Order, config, diagonal_steps};
+    use operant_sim::training::{Explorer, explore_config};
     let (running, client_opts) = serve_loopback(Config::default()).unwrap();
     let body = operant_sim::Body::khepera().all_sensors();
     let sc = operant_sim::Scenario::builtin("khepera_cluttered").unwrap();
     let (seed, collisions) = (4, 20);
-    let cfg = config(
-        &body,
-        Order::Explore,
-        diagonal_steps(&body, &sc),
-        true,
-        Manoeuvre::Sensed,
-        seed,
-    );
+    let cfg = explore_config(&body, &sc, seed);
     let mut c = Client::open(&client_opts, "twin").unwrap();
     // Wait until the service answers (its control queryable replies even
     // before the robot exists), so that no training frame is lost.

@@ -272,3 +272,37 @@ fn training_refuses_a_frame_without_the_collision_flag_and_a_layout_it_cannot_us
     }));
     assert!(error_of(s.on_sense("t4", &bad, 0.0)).contains("period"));
 }
+
+#[test]
+fn a_robot_that_goes_silent_mid_manoeuvre_gets_the_watchdogs_stop() {
+    let mut s = Service::new(Config::default());
+    let (near, dark) = (
+        vec![0.0, 900.0, 700.0, 0.0, 0.0, 0.0, 0.0, 0.0],
+        vec![500.0; 8],
+    );
+    let frame = |seq: u64, collision: bool, train: bool| {
+        let mut v = serde_json::json!({
+            "seq": seq, "proximity": near, "light": dark, "collision": collision
+        });
+        if train {
+            v["train"] = serde_json::json!({});
+        }
+        json(v)
+    };
+    cmd_of(s.on_sense("m1", &frame(1, false, true), 0.0));
+    let hit = cmd_of(s.on_sense("m1", &frame(2, true, false), 0.1));
+    assert!(hit.wheel_left < 0.0, "backing off");
+    let back = cmd_of(s.on_sense("m1", &frame(3, false, false), 0.2));
+    assert_eq!(back.training.unwrap().phase, operant_core::Phase::Backing);
+    // Silence: past the watchdog the robot gets one zero command.
+    assert!(
+        s.watchdog(0.2 + Config::default().watchdog * 0.5)
+            .is_empty()
+    );
+    let stops = s.watchdog(0.2 + Config::default().watchdog + 0.01);
+    assert_eq!(stops.len(), 1);
+    let (robot, stop) = &stops[0];
+    assert_eq!(robot, "m1");
+    assert_eq!((stop.seq, stop.wheel_left, stop.wheel_right), (3, 0.0, 0.0));
+    assert!(s.status("m1", 1.0).unwrap().stale);
+}
