@@ -26,6 +26,8 @@ pub struct Defaults {
     pub escape_back: f64,
     /// Explore: seconds a node stays on without a collision.
     pub node_time: f64,
+    /// Explore: wheel speed of the turns in place, in cruise speeds.
+    pub turn_speed: f64,
 }
 
 /// Why the loop ended.
@@ -264,6 +266,7 @@ fn cycles(
             back_max: back,
             back_time: back,
             rear: robot.rear_css(),
+            turn_speed: args.turn_speed.unwrap_or(d.turn_speed),
             seed: args.seed,
             ..TrainingConfig::explore(args.node_time.unwrap_or(d.node_time))
         },

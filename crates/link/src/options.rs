@@ -44,9 +44,12 @@ pub struct LinkArgs {
     /// Seconds a node stays on in explore without a collision (default: the link's).
     #[arg(long)]
     pub node_time: Option<f64>,
-    /// Distance backed off after a collision in explore, m (default: the link's).
+    /// The longest backing after a collision in explore, m (default: the link's).
     #[arg(long)]
     pub escape_back: Option<f64>,
+    /// Wheel speed of explore's turns in place, in cruise speeds (default: the link's).
+    #[arg(long)]
+    pub turn_speed: Option<f64>,
     /// Goal reached within this distance, m.
     #[arg(long, default_value_t = 0.05)]
     pub goal_tolerance: f64,

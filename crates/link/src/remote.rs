@@ -80,6 +80,13 @@ impl Remote {
     ) -> Result<Trained, LinkError> {
         let mut sense = Sense::from_frame(f);
         if self.trained.is_none() {
+            // A fresh protocol for this run: the service may still hold one
+            // from an earlier run with the same request (which would go on,
+            // its counts with it). A robot it does not know yet has none.
+            match self.client.control("train_off") {
+                Err(e) if !e.contains("no robot") => return Err(LinkError::Remote(e)),
+                _ => {}
+            }
             sense.train = Some(TrainRequest {
                 period: spec.period,
                 config: spec.config.clone(),

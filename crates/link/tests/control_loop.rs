@@ -21,6 +21,7 @@ const D: Defaults = Defaults {
     period: std::time::Duration::from_millis(100),
     escape_back: 0.07,
     node_time: 2.0,
+    turn_speed: 1.0,
 };
 
 /// A robot in front of a wall that it touches every `hit_every` cycles; it
