@@ -326,7 +326,8 @@ impl Trainer {
 
     fn next_node(&mut self) {
         self.on_node = 0;
-        let n = self.nodes;
+        // At least one node, even in a state restored from hostile bytes.
+        let n = self.nodes.max(1);
         if self.config.order == Order::Explore {
             self.node = (self.node + 1) % n;
             return;

@@ -365,3 +365,26 @@ fn what_the_protocol_cannot_use_is_refused_with_a_reason() {
     );
     assert_eq!(t.counts().cycles, 0, "a refused frame changes nothing");
 }
+
+#[test]
+fn a_trainer_restored_from_hostile_state_errs_or_runs_but_never_panics() {
+    let mut c = controller();
+    let t = Trainer::new(config(Order::Explore), &c, PERIOD).unwrap();
+    let good = serde_json::to_value(&t).unwrap();
+    let edits: [(&str, serde_json::Value); 6] = [
+        ("nodes", 0.into()),
+        ("node", 999.into()),
+        ("period", 0.0.into()),
+        ("spin", 0.0.into()),
+        ("count", u64::MAX.into()),
+        ("reference", serde_json::json!([1.0, 2.0, 3.0, 4.0, 5.0])),
+    ];
+    for (field, value) in edits {
+        let mut v = good.clone();
+        v[field] = value;
+        let mut t: Trainer = serde_json::from_value(v).unwrap();
+        for k in 0..50 {
+            let _ = t.step(&mut c, &frame([0.0, 800.0, 0.0, 0.0], k % 7 == 0));
+        }
+    }
+}
