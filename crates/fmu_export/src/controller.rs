@@ -267,26 +267,30 @@ fn table(body_name: &str) -> (Vec<Var>, Layout, SensorLayout, Wheels) {
         "hunger signal (section 4.3; 1 when the cycle is off)",
     ));
     let training_out = v.len();
-    v.push(Var::output(
-        "training_phase",
-        Value::Integer(-1),
-        "the training protocol's phase this step: 0 node on, 1 backing, 2 turning, 3 done (its collisions reached), -1 not training",
-    ));
-    v.push(Var::output(
-        "training_node",
-        Value::Integer(0),
-        "the node the training protocol turned on (or last turned on)",
-    ));
-    v.push(Var::output(
-        "training_collisions",
-        Value::Integer(0),
-        "training collisions so far (UCS onsets with a node on)",
-    ));
-    v.push(Var::output(
-        "manoeuvre_contacts",
-        Value::Integer(0),
-        "steps in contact during the get-free manoeuvre so far (never training collisions)",
-    ));
+    for (name, start, what) in [
+        (
+            "training_phase",
+            -1,
+            "the training protocol's phase this step: 0 node on, 1 backing, 2 turning, 3 done (its collisions reached), -1 not training",
+        ),
+        (
+            "training_node",
+            0,
+            "the node the training protocol turned on (or last turned on)",
+        ),
+        (
+            "training_collisions",
+            0,
+            "training collisions so far (UCS onsets with a node on)",
+        ),
+        (
+            "manoeuvre_contacts",
+            0,
+            "steps in contact during the get-free manoeuvre so far (never training collisions)",
+        ),
+    ] {
+        v.push(Var::output(name, Value::Integer(start), what));
+    }
     let end = v.len();
     (
         v,

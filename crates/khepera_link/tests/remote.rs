@@ -3,7 +3,7 @@
 //! it teaches the robot as the embedded controller does.
 
 use operant_link::testing::{Peer, run};
-use operant_zenoh::net::serve_loopback;
+use operant_zenoh::net::{Running, serve_loopback};
 use operant_zenoh::service::Config;
 
 const BIN: &str = env!("CARGO_BIN_EXE_khepera-link");
@@ -28,17 +28,23 @@ fn lockstep(seed: u64, args: &[&str], dir: &std::path::Path) -> u64 {
     t["contact_steps"].as_u64().unwrap()
 }
 
-/// Three robots, each trained through the service with its own seed: one
-/// learning run is a draw, so the test asks for at least two of three.
-#[test]
-fn explore_through_the_zenoh_service_teaches_the_robot_to_avoid_obstacles() {
+/// A service on loopback (a long watchdog: the lockstep runs pause between
+/// phases), its endpoint, and a scratch directory.
+fn service() -> (Running, String, tempfile::TempDir) {
     let (running, client) = serve_loopback(Config {
         watchdog: 30.0,
         ..Config::default()
     })
     .unwrap();
     let endpoint = client.connect[0].clone();
-    let dir = tempfile::tempdir().unwrap();
+    (running, endpoint, tempfile::tempdir().unwrap())
+}
+
+/// Three robots, each trained through the service with its own seed: one
+/// learning run is a draw, so the test asks for at least two of three.
+#[test]
+fn explore_through_the_zenoh_service_teaches_the_robot_to_avoid_obstacles() {
+    let (running, endpoint, dir) = service();
     let eval = ["wander", "--learn", "off", "--steps", "500"];
     let before = phase(111, &endpoint, "k7", &eval, dir.path());
     assert!(before >= 400, "untrained {before}");
@@ -58,13 +64,7 @@ fn explore_through_the_zenoh_service_teaches_the_robot_to_avoid_obstacles() {
 /// the same lockstep virtual Khepera (seed 21), learn the same state bit for bit.
 #[test]
 fn explore_embedded_and_through_the_service_learn_the_same_state_bit_for_bit() {
-    let (running, client) = serve_loopback(Config {
-        watchdog: 30.0,
-        ..Config::default()
-    })
-    .unwrap();
-    let endpoint = client.connect[0].clone();
-    let dir = tempfile::tempdir().unwrap();
+    let (running, endpoint, dir) = service();
     let train = ["explore", "--collisions", "15", "--seed", "21"];
     phase(21, &endpoint, "twin", &train, dir.path());
     let remote = running.service.lock().unwrap().robots["twin"]
