@@ -19,8 +19,9 @@ pub struct Remote {
     time: f64,
     /// Learning on or off, sent once the service knows the robot (after its first frame).
     learning: Option<bool>,
-    /// Training collisions the service has counted (its protocol's).
-    trained: Option<u64>,
+    /// Training collisions and manoeuvre contacts the service has counted
+    /// (its protocol's), once it trains this robot.
+    trained: Option<(u64, u64)>,
 }
 
 impl Remote {
@@ -98,8 +99,9 @@ impl Remote {
                 "the service answered a training frame without its training state".into(),
             )
         })?;
-        let before = self.trained.replace(t.training_collisions).unwrap_or(0);
-        let training_collision = t.training_collisions > before;
+        let now = (t.training_collisions, t.manoeuvre_contacts);
+        let before = self.trained.replace(now).unwrap_or((0, 0));
+        let training_collision = now.0 > before.0;
         Ok(Trained {
             cmd: Command {
                 left: c.wheel_left,
@@ -109,9 +111,7 @@ impl Remote {
             },
             phase: t.phase,
             training_collision,
-            manoeuvre_contact: f.collision
-                && !training_collision
-                && t.phase != operant_core::Phase::Node,
+            manoeuvre_contact: now.1 > before.1,
         })
     }
 
