@@ -58,15 +58,14 @@ impl Brain {
         }
     }
 
-    /// One controller cycle; `node`: section 5's turned-on node.
-    pub fn step(&mut self, frame: &SensorFrame, node: Option<usize>) -> Result<Command, LinkError> {
+    /// One controller cycle on the frame's own target (explore goes through
+    /// `train`).
+    pub fn step(&mut self, frame: &SensorFrame) -> Result<Command, LinkError> {
         match self {
             Brain::Embedded(c) => {
-                let cmd = match node {
-                    Some(k) => c.step_node(frame, k),
-                    None => c.step(frame),
-                }
-                .map_err(|e| LinkError::Config(format!("controller: {e}")))?;
+                let cmd = c
+                    .step(frame)
+                    .map_err(|e| LinkError::Config(format!("controller: {e}")))?;
                 Ok(Command {
                     left: cmd.wheel_left,
                     right: cmd.wheel_right,
@@ -75,7 +74,7 @@ impl Brain {
                 })
             }
             #[cfg(feature = "zenoh")]
-            Brain::Remote(r) => r.step(frame, node),
+            Brain::Remote(r) => r.step(frame),
         }
     }
 

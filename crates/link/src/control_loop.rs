@@ -325,7 +325,7 @@ fn cycles(
             }
             Ok(Plan::Control { target_angle }) => {
                 frame.target_angle = target_angle;
-                let c = match brain.step(&frame, None) {
+                let c = match brain.step(&frame) {
                     Ok(c) => c,
                     Err(e) => break Cause::Error(e),
                 };

@@ -57,14 +57,8 @@ impl Remote {
         Ok(c)
     }
 
-    pub(crate) fn step(
-        &mut self,
-        f: &SensorFrame,
-        node: Option<usize>,
-    ) -> Result<Command, LinkError> {
-        let mut sense = Sense::from_frame(f);
-        sense.explore_node = node;
-        let c = self.exchange(sense)?;
+    pub(crate) fn step(&mut self, f: &SensorFrame) -> Result<Command, LinkError> {
+        let c = self.exchange(Sense::from_frame(f))?;
         Ok(Command {
             left: c.wheel_left,
             right: c.wheel_right,
