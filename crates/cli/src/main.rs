@@ -42,7 +42,7 @@ struct Common {
     /// the FMUs' controller variants do, not the paper's six front ones.
     #[arg(long)]
     all_sensors: bool,
-    /// Train with the explore protocol of the links, the FMUs' `explore_node`
+    /// Train with the explore protocol of the links, the controller FMUs' `train`
     /// and zenoh's sim-robot (each node executed in turn, one way round the
     /// map, until a collision or the arena's diagonal crossing), not Fig 11's
     /// brief desired nodes.

@@ -98,7 +98,7 @@ struct SimArgs {
 const DEFAULTS: Defaults = Defaults {
     name: "khepera-link",
     period: Duration::from_millis(100),
-    // The simulator's get-free: back off a body diameter (70 mm).
+    // The longest backing of explore's get-free manoeuvre: a body diameter (70 mm).
     escape_back: 0.07,
     // About the time to cross a 0.6 m x 0.6 m arena's diagonal at 4 cm/s.
     node_time: 20.0,
