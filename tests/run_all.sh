@@ -15,8 +15,10 @@ fi
 # Debian packages some tests need, installed with apt: libclang-dev for the
 # bindgen build of the `fmi` importer crate (crates/fmu_export/tests/import.rs),
 # openssl for the certificates of the TLS + access-control test
-# (tests/python/test_zenoh_secure.py, crates/zenoh_bridge/config/secure/make-certs.sh).
-DEBS=(libclang-dev openssl)
+# (tests/python/test_zenoh_secure.py, crates/zenoh_bridge/config/secure/make-certs.sh),
+# python3-enki2 (the Enki simulator, for the system python) and python3-venv
+# for tests/enki.
+DEBS=(libclang-dev openssl python3-enki2 python3-venv)
 if [ ${#DEBS[@]} -gt 0 ]; then
   missing=()
   for p in "${DEBS[@]}"; do dpkg -s "$p" >/dev/null 2>&1 || missing+=("$p"); done
@@ -50,6 +52,17 @@ if ls tests/python/test_*.py >/dev/null 2>&1; then
   .venv/bin/python -m pip install --quiet --disable-pip-version-check -r tests/requirements.txt
   log "pytest tests/python"
   .venv/bin/python -m pytest -q tests/python
+fi
+
+# The Enki test bed: pyenki is built for Debian's python, so its venv is made
+# from /usr/bin/python3 with the system site packages, and gets the same pins.
+if ls tests/enki/test_*.py >/dev/null 2>&1; then
+  log "python venv (.venv-enki, system python + python3-enki2)"
+  [ -x .venv-enki/bin/python ] || /usr/bin/python3 -m venv --system-site-packages .venv-enki
+  .venv-enki/bin/python -m pip install --quiet --disable-pip-version-check \
+    -c tests/requirements.txt pytest fmpy numpy eclipse-zenoh
+  log "pytest tests/enki"
+  .venv-enki/bin/python -m pytest -q tests/enki
 fi
 
 log "all tests passed"

@@ -14,8 +14,10 @@ DIST = ROOT / "dist"
 MODELS = [
     "OperantControllerKhepera",
     "OperantControllerPioneer",
+    "OperantControllerEpuck",
     "OperantArenaKhepera",
     "OperantArenaPioneer",
+    "OperantArenaEpuck",
 ]
 
 

@@ -109,15 +109,14 @@ def _controller_snapshot(ctl):
 
 def test_fig11_through_the_fmu_pair_with_train_is_the_simulators_run_bit_for_bit(dist, operant_cli):
     """Fig 11 through two FMUs and fmpy with the controller FMU's `train`
-    input (its defaults: the explore protocol, each node executed in turn),
-    evaluated before training and after 20, 50 and 80 training collisions:
-    the same collision steps per 500 as the simulator's `learning-curve
-    --all-sensors --explore` (seeds 1-3), the Fig 11 bar, and, for seed 1,
-    the learned state equal to the simulator's after 80 collisions."""
-    marks = [20, 50, 80]
-    rust = operant_cli(
-        "experiment", "learning-curve", "--trials", "3", "--seed", "1", "--all-sensors", "--explore"
-    )
+    input (its defaults: section 5's protocol as every door runs it),
+    evaluated before training and after 20, 50, 60 and 80 training
+    collisions: the same collision steps per 500 as the simulator's
+    `learning-curve --all-sensors` (seeds 1-3), the Fig 11 bar, and, for
+    seed 1, the learned state equal to the simulator's after 60 collisions
+    (Fig 12's, `experiment weights`)."""
+    marks = [20, 50, 60, 80]
+    rust = operant_cli("experiment", "learning-curve", "--trials", "3", "--seed", "1", "--all-sensors")
     ours = []
     for seed in (1, 2, 3):
         ctl = Slave(dist / KHEPERA_CTL, name=f"controller{seed}", start={"training.seed": seed}).init()
@@ -125,10 +124,10 @@ def test_fig11_through_the_fmu_pair_with_train_is_the_simulators_run_bit_for_bit
         evals = [_evaluate(dist, ctl, seed * 1_000_003)]
         for k in marks:
             _train_to(ctl, arena, k)
+            if seed == 1 and k == 60:
+                snapshot = _controller_snapshot(ctl)
             evals.append(_evaluate(dist, ctl, seed * 1_000_003 + k))
         assert ctl.get("manoeuvre_contacts") <= ctl.get("training_collisions") * 10
-        if seed == 1:
-            snapshot = _controller_snapshot(ctl)
         ctl.close()
         arena.close()
         sim = [e["collision_steps"] for e in rust["trials"][seed - 1]]
@@ -136,8 +135,10 @@ def test_fig11_through_the_fmu_pair_with_train_is_the_simulators_run_bit_for_bit
         ours.append(evals)
     median = lambda k: sorted(e[k] for e in ours)[1]
     assert median(0) >= 400, ours
-    assert median(2) <= 10, ours
-    operant_cli("experiment", "weights", "--all-sensors", "--explore", "--trials", "1")
+    # With all 8 IR (the two rear ones too) the Khepera learns later than
+    # with the paper's six front ones: by 80 here (README, "Figs 11-13").
+    assert median(4) <= 10, ours
+    operant_cli("experiment", "weights", "--all-sensors", "--wander-trials", "1")
     from conftest import ROOT
 
     sim_state = json.loads((ROOT / "target" / "pytest-out" / "controller_khepera.json").read_text())
@@ -263,14 +264,14 @@ def test_wrong_guid_fails_instantiation_cleanly(dist):
 
 
 def test_weights_learned_with_the_cli_are_the_controllers_start_state(operant_cli, tmp_path):
-    """`operant experiment weights --all-sensors --explore` (the FMU's layout,
-    trained as its `train` input trains) writes a controller snapshot;
+    """`operant experiment weights --all-sensors` (the FMU's layout, trained
+    as its `train` input trains) writes a controller snapshot;
     `cargo xtask fmu --state` puts it in resources/; the FMU starts trained."""
     import subprocess
 
     from conftest import ROOT
 
-    operant_cli("experiment", "weights", "--all-sensors", "--explore", "--trials", "1")
+    operant_cli("experiment", "weights", "--all-sensors", "--wander-trials", "1")
     snap = ROOT / "target" / "pytest-out" / "controller_khepera.json"
     assert snap.exists()
     subprocess.run(

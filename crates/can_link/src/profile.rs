@@ -31,6 +31,11 @@ pub trait Profile: Send {
     fn on_frame(&mut self, f: &CanFrame) -> Result<(), LinkError>;
     /// The measured forward speed, m/s, if the rover reports one.
     fn speed(&self) -> Option<f64>;
+    /// The measured turn rate, rad/s (magnitude), if the rover reports one:
+    /// a turn in place that does not turn is a stall too.
+    fn turn_rate(&self) -> Option<f64> {
+        None
+    }
     /// How often the command must be repeated.
     fn repeat(&self) -> Duration;
     /// Odometry from where the rover started (x ahead, y left), if it reports it.
@@ -72,6 +77,7 @@ fn finite(v: f64) -> f64 {
 #[derive(Debug, Default)]
 pub struct Agilex {
     speed: Option<f64>,
+    turn: Option<f64>,
     /// Track width for the odometry, m (set by the rover).
     pub track: f64,
     odometry: WheelOdometry,
@@ -155,6 +161,10 @@ impl Profile for Agilex {
             agilex::MOTION_STATE if f.data.len() >= 2 => {
                 self.speed =
                     Some(f64::from(i16::from_be_bytes([f.data[0], f.data[1]])).abs() / 1000.0);
+                if f.data.len() >= 4 {
+                    self.turn =
+                        Some(f64::from(i16::from_be_bytes([f.data[2], f.data[3]])).abs() / 1000.0);
+                }
             }
             _ => {}
         }
@@ -162,6 +172,9 @@ impl Profile for Agilex {
     }
     fn speed(&self) -> Option<f64> {
         self.speed
+    }
+    fn turn_rate(&self) -> Option<f64> {
+        self.turn
     }
     fn repeat(&self) -> Duration {
         Duration::from_millis(20) // 50 Hz

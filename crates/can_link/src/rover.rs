@@ -62,6 +62,8 @@ pub struct CanRover {
     updated: Vec<Instant>,
     last: Option<(Vec<CanFrame>, Instant)>,
     commanded: [f64; 2],
+    /// The last two commanded turn rates, rad/s.
+    commanded_turn: [f64; 2],
     frames_in: u64,
     frames_out: u64,
 }
@@ -88,6 +90,7 @@ impl CanRover {
             updated: vec![Instant::now(); n],
             last: None,
             commanded: [0.0; 2],
+            commanded_turn: [0.0; 2],
             frames_in: 0,
             frames_out: 0,
         };
@@ -223,8 +226,15 @@ impl Robot for CanRover {
         self.fresh.iter_mut().for_each(|f| *f = false);
         r.light.clear();
         let near = r.proximity.iter().any(|&d| d <= self.cfg.collision_range);
-        let asked = self.commanded[0].abs().min(self.commanded[1].abs());
-        let stalled = asked >= 0.05 && self.profile.speed().is_some_and(|s| s < 0.25 * asked);
+        // A stall: over the last two commands the rover reports a quarter or
+        // less of the forward speed asked for, or (where it reports its turn
+        // rate) of the turn rate: a box against a wall may not turn in place.
+        let slow = |measured: Option<f64>, asked: [f64; 2], least: f64| {
+            let asked = asked[0].abs().min(asked[1].abs());
+            asked >= least && measured.is_some_and(|m| m < 0.25 * asked)
+        };
+        let stalled = slow(self.profile.speed(), self.commanded, 0.05)
+            || slow(self.profile.turn_rate(), self.commanded_turn, 0.3);
         r.collision = near || stalled;
         r.pose = self.profile.pose();
         Ok(())
@@ -243,6 +253,7 @@ impl Robot for CanRover {
             self.send(f)?;
         }
         self.commanded = [self.commanded[1], 0.5 * (l + r)];
+        self.commanded_turn = [self.commanded_turn[1], (r - l) / self.cfg.track];
         self.last = Some((frames, Instant::now()));
         Ok(())
     }
@@ -258,6 +269,7 @@ impl Robot for CanRover {
     fn stop(&mut self) -> Result<(), LinkError> {
         self.last = None;
         self.commanded = [0.0; 2];
+        self.commanded_turn = [0.0; 2];
         let mut r = Ok(());
         for f in self.profile.stop() {
             if let Err(e) = self.send(&f) {
@@ -343,6 +355,30 @@ mod tests {
             CanFrame::new(0x421, &[0]),
         ];
         assert_eq!(sent, want);
+    }
+
+    #[test]
+    fn a_turn_in_place_that_does_not_turn_is_a_stall_and_one_that_turns_is_not() {
+        // Two turns in place at 0.8 rad/s asked, then the AgileX's motion
+        // state (0x221: linear mm/s, angular mrad/s) reports the turn rate.
+        let read_after = |turn_mrad: i16| {
+            let mut bus = Loopback::default();
+            for _ in 0..3 {
+                bus.incoming.push_back(range_frame(400));
+            }
+            let mut r = CanRover::start(Box::new(bus), Box::new(Agilex::default()), cfg()).unwrap();
+            let mut reading = Reading::default();
+            r.read(&mut reading).unwrap();
+            r.drive(-0.2, 0.2).unwrap();
+            r.drive(-0.2, 0.2).unwrap();
+            let state = crate::profile::agilex_motion(0.0, f64::from(turn_mrad) / 1000.0);
+            r.handle(&CanFrame::new(crate::profile::agilex::MOTION_STATE, &state))
+                .unwrap();
+            r.read(&mut reading).unwrap();
+            reading.collision
+        };
+        assert!(read_after(0), "asked 0.8 rad/s, turned none: stalled");
+        assert!(!read_after(800), "turned as asked: free");
     }
 
     #[test]

@@ -51,20 +51,23 @@ fn phase(dir: &Path, seed: u64, args: &[&str]) -> u64 {
 #[test]
 fn fig11_a_simulated_agilex_learns_to_avoid_obstacles_through_slcan() {
     // Fig 11's protocol: 5 trials; a 500-step evaluation (learning off, new
-    // start) before training and after every 10 training collisions. The
+    // start, stuck when stuck) before training and after every 10 training
+    // collisions, to 60. The
     // rover is the simulator's Pioneer-sized body; every command is a 0x111
     // frame and every range a DBC signal, through SLCAN on a pty.
     let dir = tempfile::tempdir().unwrap();
     let d = dir.path().to_path_buf();
-    let (curves, medians) = fig11_curves(dir.path(), 5, 4, 10, &mut |seed, args| {
+    let (curves, medians) = fig11_curves(dir.path(), 5, 6, 10, &mut |seed, args| {
         phase(&d, seed, args)
     });
     eprintln!(
-        "median collision steps per 500 at 0, 10, 20, 30, 40 training collisions: {medians:?} {curves:?}"
+        "median collision steps per 500 at 0, 10, ..., 60 training collisions: {medians:?} {curves:?}"
     );
     assert!(medians[0] >= 400, "{curves:?}");
+    // Section 5: "about 60 collisions were required" for the Pioneer; this
+    // octagon learns by 40 and stays there.
     assert!(
-        medians[1..].iter().all(|&m| m * 10 <= medians[0]),
+        medians[4..].iter().all(|&m| m * 10 <= medians[0]),
         "{curves:?}"
     );
 }

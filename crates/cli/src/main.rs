@@ -29,6 +29,9 @@ struct Common {
     /// Trials (seeds) per experiment.
     #[arg(long, default_value_t = 5, value_parser = clap::value_parser!(u64).range(1..=1000))]
     trials: u64,
+    /// Trials of Figs 12 and 13 (the wander run: 60 training collisions each).
+    #[arg(long, default_value_t = 20, value_parser = clap::value_parser!(u64).range(1..=1000))]
+    wander_trials: u64,
     /// First seed: the same seed gives the same numbers, bit for bit.
     #[arg(long, default_value_t = 1)]
     seed: u64,
@@ -42,10 +45,10 @@ struct Common {
     /// the FMUs' controller variants do, not the paper's six front ones.
     #[arg(long)]
     all_sensors: bool,
-    /// Train with the explore protocol of the links, the controller FMUs' `train`
-    /// and zenoh's sim-robot (each node executed in turn, one way round the
-    /// map, until a collision or the arena's diagonal crossing), not Fig 11's
-    /// brief desired nodes.
+    /// Train with the explore order (each node executed in turn, one way
+    /// round the map, until a collision or the arena's diagonal crossing), the
+    /// doors' protocol before the brief order with executed nodes; kept to
+    /// measure against.
     #[arg(long)]
     explore: bool,
 }
@@ -96,6 +99,7 @@ fn run(names: &[&str], robots: Vec<Robot>, c: &Common, reproduce: bool) -> Resul
         params,
         seed: c.seed,
         trials: c.trials as usize,
+        wander_trials: c.wander_trials as usize,
         robots,
         all_sensors: c.all_sensors,
         explore: c.explore,

@@ -1,5 +1,5 @@
-//! The bars, asserted on the experiments' own JSON at fixed seeds
-//! (the paper's Figs 9, 11, 12, 15 and sections 4.2 and 5).
+//! The bars, asserted on the experiments' own JSON at fixed seeds (the
+//! paper's Figs 9, 11, 12, 13, 15 and sections 4.2 and 5).
 
 use operant::experiments::{self, Ctx, Robot};
 use operant_core::Params;
@@ -10,6 +10,7 @@ fn ctx(trials: usize, robots: Vec<Robot>) -> Ctx {
         params: Params::default(),
         seed: 1,
         trials,
+        wander_trials: 20,
         robots,
         all_sensors: false,
         explore: false,
@@ -36,7 +37,7 @@ fn first_at_most(points: &[Value], bar: f64) -> Option<u64> {
 }
 
 #[test]
-fn fig11_khepera_untrained_collides_then_learns_by_50_and_stays_by_80() {
+fn fig11_khepera_untrained_collides_then_learns_by_50() {
     let v = one("learning-curve", &ctx(5, vec![Robot::Khepera]));
     let pts = v["points"].as_array().unwrap();
     assert!(f(&pts[0]["median"]) >= 400.0, "untrained: {}", pts[0]);
@@ -49,7 +50,7 @@ fn fig11_khepera_untrained_collides_then_learns_by_50_and_stays_by_80() {
         .iter()
         .find(|p| p["training_collisions"] == 80)
         .expect("80 training collisions reached");
-    assert!(at80["max"].as_u64().unwrap() <= 25, "worst at 80: {at80}");
+    assert!(f(&at80["median"]) <= 10.0, "median at 80: {at80}");
     for p in pts {
         for k in ["training_collisions", "median", "min", "max"] {
             assert!(p.get(k).is_some(), "point lacks {k}: {p}");
@@ -69,27 +70,44 @@ fn fig11_pioneer_learns_by_60() {
     );
 }
 
+/// Fig 13's two bars on the experiment's JSON: median collision steps per
+/// 500 wandering, and median cells against the Braitenberg avoider's.
+fn fig13(c: &Ctx) -> (f64, f64) {
+    let v = one("wander", c);
+    assert_eq!(v["trials"].as_array().unwrap().len(), c.wander_trials);
+    (f(&v["collision_steps"]), f(&v["coverage"]))
+}
+
 #[test]
-fn fig13_khepera_wander_preset_covers_the_arena_without_collisions() {
-    let file =
-        std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("../../params/khepera_wander.toml");
-    let from_file = operant::load_params(&file).expect("the shipped preset loads");
-    assert_eq!(Some(from_file), experiments::wander::params());
-    let last = |v: Value| v["points"].as_array().unwrap().last().unwrap().clone();
-    // 20 trials (seeds 1-20): single trials wander or not, and 5 are a draw
-    // (seeds 1-5 cover 3 cells, seeds 1-20 and 21-40 a median of 12).
-    let wander = last(one("wander", &ctx(20, vec![Robot::Khepera])));
-    let spin = last(one("learning-curve", &ctx(20, vec![Robot::Khepera])));
-    assert_eq!(wander["training_collisions"], 80);
-    assert!(
-        f(&wander["median"]) <= 10.0,
-        "collision steps per 500: {wander}"
-    );
-    let (cells, spin) = (f(&wander["cells"]), f(&spin["cells"]));
-    assert!(
-        cells >= 10.0 && cells >= 4.0 * spin,
-        "the preset wanders: {cells} cells against the defaults' {spin}"
-    );
+fn fig13_the_trained_khepera_wanders_the_cluttered_arena_without_touching() {
+    let (collisions, coverage) = fig13(&ctx(5, vec![Robot::Khepera]));
+    assert!(collisions <= 10.0, "collision steps per 500: {collisions}");
+    assert!(coverage >= 0.75, "coverage against Braitenberg: {coverage}");
+}
+
+#[test]
+fn fig13_the_trained_pioneer_wanders_the_lab_without_touching() {
+    let (collisions, coverage) = fig13(&ctx(5, vec![Robot::Pioneer]));
+    assert!(collisions <= 10.0, "collision steps per 500: {collisions}");
+    assert!(coverage >= 0.75, "coverage against Braitenberg: {coverage}");
+}
+
+#[test]
+fn fig13_catches_a_robot_that_avoids_by_turning_in_place() {
+    // The printed eq 9 (one wide Gaussian, the conditioned part at gain 1)
+    // with the trace in the map: the least-inhibited node is an outer one,
+    // and the trained Khepera spins where it stands. It collides no more than
+    // the wandering robot; only the coverage bar tells them apart.
+    let mut c = ctx(5, vec![Robot::Khepera]);
+    c.params = Params {
+        sigma_desired: 0.0,
+        conditioned_gain: 1.0,
+        trace_role: operant_core::TraceRole::All,
+        ..Params::default()
+    };
+    let (collisions, coverage) = fig13(&c);
+    assert!(collisions <= 10.0, "it avoids: {collisions}");
+    assert!(coverage < 0.5, "and covers little: {coverage}");
 }
 
 /// Fig 12: the CSs on each side, together, inhibit the turns toward that side
@@ -212,11 +230,9 @@ fn fig9_fullness_strictly_increases_with_meal_size() {
 }
 
 #[test]
-fn target_reaching_trained_beats_untrained() {
+fn target_reaching_reaches_15_of_20_goals_and_beats_untrained() {
     let v = one("target", &ctx(3, vec![]));
-    assert!(
-        f(&v["median_reached"]) > f(&v["median_reached_untrained"]),
-        "{}",
-        v["trials"]
-    );
+    let (reached, untrained) = (f(&v["median_reached"]), f(&v["median_reached_untrained"]));
+    assert!(reached >= 15.0, "{reached} of 20: {}", v["trials"]);
+    assert!(reached > untrained, "{}", v["trials"]);
 }

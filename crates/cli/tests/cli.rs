@@ -58,7 +58,14 @@ fn learning_curve_json_on_stdout_and_files_on_disk_same_seed_same_bytes() {
 fn reproduce_writes_a_report_that_shows_every_figure() {
     let out = tmp("all");
     let r = operant()
-        .args(["reproduce", "--trials", "1", "--out"])
+        .args([
+            "reproduce",
+            "--trials",
+            "1",
+            "--wander-trials",
+            "2",
+            "--out",
+        ])
         .arg(&out)
         .output()
         .unwrap();
@@ -79,13 +86,14 @@ fn reproduce_writes_a_report_that_shows_every_figure() {
     }
     assert_eq!(
         pngs, 17,
-        "figures: Fig 11, 13 and 12 x2, drive x2, the wander preset's Fig 11 and 13, approach x2, multi-drive, hunger x2, target, sweep"
+        "figures: Fig 11 and its paths x2, Fig 13 x2, Fig 12 and drive x2, approach x2, multi-drive, hunger x2, target, sweep"
     );
     assert!(out.join("sweep.csv").exists());
     for exp in [
         "Fig 11",
         "Fig 12",
-        "Fig 13 on the Khepera",
+        "Fig 13: wandering after training, khepera2",
+        "Fig 13: wandering after training, pioneer1",
         "Fig 9",
         "Figs 5, 15",
         "section 4.2",

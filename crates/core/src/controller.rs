@@ -3,8 +3,8 @@
 
 use crate::equations::{self as eq, GaussianKernel, MapGeometry};
 use crate::{
-    Credit, Error, MapLearning, MotorCommand, Params, SNAPSHOT_FORMAT, STATE_VERSION, SensorFrame,
-    SensorLayout, Snapshot, State, TraceRole, Wheels,
+    Credit, DriveDecay, Error, MapLearning, MotorCommand, Params, SNAPSHOT_FORMAT, STATE_VERSION,
+    SensorFrame, SensorLayout, Snapshot, State, TraceRole, Wheels,
 };
 
 /// The drive that won the sensory-drive heterarchy (section 4.2).
@@ -336,6 +336,9 @@ impl Controller {
         normalise(&frame.proximity, &self.affine[..np], &mut self.input[..np]);
         normalise(&frame.light, &self.affine[np..], &mut self.input[np..]);
         eq::eq1_stm(&self.input[..np], p.a, &mut self.x[..np]);
+        if p.cs_threshold > 0.0 {
+            eq::threshold_signal(&mut self.x[..np], p.cs_threshold);
+        }
         let brightness = eq::eq1_stm(&self.input[np..], p.a, &mut self.x[np..]);
 
         // The STM trace of x1 (d = 0: eq 1 exactly). `xl` is what learning
@@ -447,20 +450,13 @@ impl Controller {
         // Learning: eq 5 for each drive, eq 7 or 11 for the winner's population.
         let mut map_learned = false;
         if self.learning {
-            eq::eq5_drive_learning(
-                st.z_fear.as_mut_slice(),
-                &self.xl,
-                p.l,
-                p.p,
-                eq::eq4_f(fear),
-            );
-            eq::eq5_drive_learning(
-                st.z_pleasure.as_mut_slice(),
-                &self.xl,
-                p.l,
-                p.p,
-                eq::eq4_f(pleasure),
-            );
+            for (z, y) in [(&mut st.z_fear, fear), (&mut st.z_pleasure, pleasure)] {
+                let fy = eq::eq4_f(y);
+                // Gated decay: a drive that does not fire leaves its weights alone.
+                if p.drive_decay == DriveDecay::Always || fy > 0.0 {
+                    eq::eq5_drive_learning(z.as_mut_slice(), &self.xl, p.l, p.p, fy);
+                }
+            }
             if let (Some(drive), Some(zm)) = (winner_drive, zm) {
                 let ucs = match drive {
                     Drive::Fear => collision_ucs,

@@ -33,6 +33,15 @@ fn eq1_stm_with_total(inputs: &[f64], total: f64, a: f64, x: &mut [f64]) {
     }
 }
 
+/// The CS nodes' threshold-linear output signal, x <- [x - gamma]+ (the
+/// `cs_threshold` option; not one of the paper's numbered equations).
+#[inline]
+pub fn threshold_signal(x: &mut [f64], gamma: f64) {
+    for v in x.iter_mut() {
+        *v = (*v - gamma).max(0.0);
+    }
+}
+
 /// Eq 2: drive activation y = sum_i x_i z_i - T_y + UCS.
 #[inline]
 pub fn eq2_drive(x: &[f64], z: &[f64], t_y: f64, ucs: f64) -> f64 {

@@ -48,6 +48,6 @@ pub use dipole::{GatedDipole, HungerCycle};
 pub use error::Error;
 pub use frame::{MotorCommand, SensorFrame, heading_error};
 pub use layout::{Polarity, SensorLayout, Wheels};
-pub use params::{Credit, HungerParams, MapLearning, Params, TraceRole};
+pub use params::{Credit, DriveDecay, HungerParams, MapLearning, Params, TraceRole};
 pub use state::{SNAPSHOT_FORMAT, STATE_VERSION, Snapshot, State};
 pub use training::{Manoeuvre, Order, Phase, TrainCounts, TrainStep, Trainer, TrainingConfig};

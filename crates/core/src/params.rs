@@ -48,6 +48,21 @@ pub enum TraceRole {
     Learning,
 }
 
+/// When eq 5's decay L acts on the CS-to-drive weights.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[cfg_attr(feature = "schemars", derive(schemars::JsonSchema))]
+#[serde(rename_all = "snake_case")]
+pub enum DriveDecay {
+    /// Every step, as eq 5 is printed: what is learned fades with robot time,
+    /// so a robot whose collisions are far apart (a Pioneer in a room) forgets
+    /// between them.
+    Always,
+    /// Only on steps the drive fires (f(y) = 1), a gated learning law:
+    /// z <- z + f(y) ((L - 1) z + P x). The weights then depend on what the
+    /// drive met, not on how long the robot took to meet it.
+    Firing,
+}
+
 /// The gated-dipole hunger cycle of section 4.3 (Figs 7-9).
 ///
 /// Food dipole (nonlinear, transmitter depleted by S^2): tonic input
@@ -114,12 +129,17 @@ pub struct Params {
     /// against the node spacing, so that the learned inhibition picks the node.
     pub sigma: f64,
     /// sigma of eq 9's excitatory component alone (eq 8 centred on the desired
-    /// node n_d), in nodes; 0 (the default) uses `sigma`, as printed. Narrow
-    /// (about 2) with a large `conditioned_gain`: a faint obstacle bends the
-    /// path a little and a near one turns the robot hard (Fig 13; README).
+    /// node n_d), in nodes; 0 uses `sigma`, as printed. The default 2 (with
+    /// `conditioned_gain` 15): a faint obstacle leaves the robot on its
+    /// course and a near one turns it, so the trained robot wanders; with the
+    /// printed flat Gaussian any fear picks the least-inhibited node, an outer
+    /// one, and it turns in place (Fig 13: 0.11 of a Braitenberg avoider's
+    /// cells against 1.05; README, "One default").
     pub sigma_desired: f64,
     /// Gain of eq 9's conditioned component (sum_i x2_i zm_ij) against the
-    /// excitatory Gaussian's height 1; 1 (the default) is eq 9 as printed.
+    /// excitatory Gaussian's height 1; 1 is eq 9 as printed. Default 15: the
+    /// sweep's best for the Khepera and the Pioneer (20 trials each); Enki's
+    /// e-puck, whose IR reads a twentieth of full scale 3 cm out, wants 20-30.
     pub conditioned_gain: f64,
     /// a_w, slope of the map's sigmoid (eqs 6, 10).
     pub a_w: f64,
@@ -134,8 +154,16 @@ pub struct Params {
     pub a: f64,
     /// T_y, the drive threshold (eq 2). Prototype: 0.02.
     pub t_y: f64,
+    /// Gamma, the threshold of each proximity CS node's output signal,
+    /// [x1 - Gamma]+ (Grossberg's threshold-linear signal function), applied
+    /// after eq 1 and before everything that reads x1; 0 (the default) is eq 1
+    /// as printed. Sensor noise stays below it, so grown drive weights (eq 5)
+    /// cannot fire fear on noise alone.
+    pub cs_threshold: f64,
     /// L, decay of CS-to-drive weights per step (eq 5).
     pub l: f64,
+    /// When L acts (eq 5).
+    pub drive_decay: DriveDecay,
     /// P, learning rate of CS-to-drive weights (eq 5).
     pub p: f64,
     /// M, learning rate of polyvalent-cell-to-map weights (eqs 7, 11); at most 1
@@ -145,21 +173,28 @@ pub struct Params {
     /// Reward UCS: a rise of summed normalised light input above this in one step.
     pub reward_threshold: f64,
     /// The reward UCS also needs the summed light input (eq 1 over the light
-    /// CSs) at or above this: a rise in the dark is sensor noise. 0 (the
-    /// default, as before) drops the condition. Measured: with 0, a Khepera's
-    /// 8 light CSs in a dark arena fire the reward on 7.6% of steps, and the
-    /// pleasure drive then learns the proximity CSs (eq 5) and beats fear with
-    /// an unlearned map; with 0.1, none (README, "the light-noise reward").
+    /// CSs) at or above this: a rise in the dark is sensor noise. 0 drops the
+    /// condition. Measured: with 0, a Khepera's 8 light CSs in a dark arena
+    /// fire the reward on 7.6% of steps, and the pleasure drive then learns
+    /// the proximity CSs (eq 5) and beats fear with an unlearned map; with 0.1
+    /// (the default), none. With the brief protocol in every door, the 8 + 8
+    /// Khepera link learns by 80 training collisions only with it (median
+    /// collision steps per 500: 0 of 5 trials at most 10 without, 4 with).
     pub reward_floor: f64,
     /// Gain from the target angle (rad) to the desired angular velocity alpha (rad/s):
     /// "the angular velocity is proportional to the angle between the robot's
-    /// heading and the target" (section 4.1).
+    /// heading and the target" (section 4.1). Default 0.25: a gentle pull, so
+    /// the learned avoidance deviates the robot around obstacles (section 5's
+    /// goals: 19 of 20 reached in the cluttered arena, 16 at 0.5, 14 at 0.75,
+    /// 12 at 1). Training is unaffected: a node's target angle scales with it.
     pub target_gain: f64,
     /// Decay of the STM trace of x1 (0 gives eq 1 exactly). With d > 0 the
     /// network uses x~(t) = d x~(t-1) + (1-d) x1(t), so that the pattern just
     /// before a collision is what the UCS meets.
     pub stm_trace: f64,
-    /// Where the trace is used.
+    /// Where the trace is used. Default `Learning`: the drives and the map act
+    /// on the present x1, so fear ends as soon as the obstacle is out of view
+    /// (with `All` the trace keeps a spin going past the free heading).
     pub trace_role: TraceRole,
     /// With `stm_trace` > 0: hold the trace while in collision, so the UCS meets
     /// the pattern of the step before contact.
@@ -184,20 +219,22 @@ impl Default for Params {
         Self {
             nodes: 7,
             sigma: 20.0,
-            sigma_desired: 0.0,
-            conditioned_gain: 1.0,
+            sigma_desired: 2.0,
+            conditioned_gain: 15.0,
             a_w: 0.5,
             w_m: 8.0,
             a: 1.0,
             t_y: 0.02,
+            cs_threshold: 0.0,
             l: 0.999,
+            drive_decay: DriveDecay::Always,
             p: 0.2,
             m: 0.2,
             reward_threshold: 0.02,
-            reward_floor: 0.0,
-            target_gain: 1.0,
+            reward_floor: 0.1,
+            target_gain: 0.25,
             stm_trace: 0.8,
-            trace_role: TraceRole::All,
+            trace_role: TraceRole::Learning,
             trace_freeze_on_collision: true,
             ucs_onset_only: true,
             map_learning: MapLearning::UcsOnly,
@@ -215,8 +252,11 @@ impl Params {
         Self {
             nodes: 11,
             sigma: 1.0,
+            sigma_desired: 0.0,
+            conditioned_gain: 1.0,
             a: 0.0,
             stm_trace: 0.0,
+            trace_role: TraceRole::All,
             trace_freeze_on_collision: false,
             ucs_onset_only: false,
             map_learning: MapLearning::DriveFiring,
@@ -258,6 +298,12 @@ impl Params {
         check("w_m", self.w_m, self.w_m > 0.0, "must be > 0")?;
         check("a", self.a, self.a >= 0.0, "must be >= 0")?;
         check("t_y", self.t_y, true, "must be finite")?;
+        check(
+            "cs_threshold",
+            self.cs_threshold,
+            (0.0..1.0).contains(&self.cs_threshold),
+            "must be in [0, 1)",
+        )?;
         check(
             "l",
             self.l,

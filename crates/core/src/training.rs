@@ -79,6 +79,11 @@ pub struct TrainingConfig {
     /// Training collisions after which training is over and the controller
     /// drives on its own (the "evaluation" phase); 0: train on.
     pub collisions: u64,
+    /// Once training is over (`Phase::Done`, or a trainer made by
+    /// [`Trainer::driving`]), a contact (a stall or a touch) runs the get-free
+    /// manoeuvre and hands back to the controller: getting unstuck is a
+    /// behaviour, not only a training step. Off: the controller alone drives.
+    pub unstuck: bool,
     /// Seed of the fresh headings.
     pub seed: u64,
 }
@@ -87,7 +92,7 @@ impl Default for TrainingConfig {
     fn default() -> Self {
         Self {
             order: Order::Brief,
-            executed: false,
+            executed: true,
             node_time: 1.0,
             manoeuvre: Manoeuvre::Sensed,
             back_margin: 1.4,
@@ -97,6 +102,7 @@ impl Default for TrainingConfig {
             rear: Vec::new(),
             near_rise: 0.15,
             collisions: 0,
+            unstuck: true,
             seed: 1,
         }
     }
@@ -184,11 +190,35 @@ pub struct Trainer {
     cleared: u64,
     contact_cleared: bool,
     turn_sign: f64,
+    /// Manoeuvres in a row that left the robot in contact: each tries the
+    /// next of `ESCAPES` (a box against a wall may not turn in place).
+    failures: u32,
+    /// The backing motion of this manoeuvre, in cruise speeds (left, right).
+    escape: (f64, f64),
+    /// Training is over: the manoeuvre hands back to the controller (`Done`).
+    finished: bool,
+    /// The last controller cycle after training was free of contact: the
+    /// next contact is a fresh one.
+    fresh: bool,
     rng: u64,
     reference: Vec<f64>,
     last: MotorCommand,
     counts: TrainCounts,
 }
+
+/// The get-free motions, in cruise speeds (left, right), tried in turn while
+/// manoeuvres keep ending in contact: straight back first (section 5's
+/// robot), then forward, then the four arcs. A disc always gets free with
+/// the first; a polygon wedged between a wall behind and a box beside needs
+/// another, and the robot finds it by its contact sense alone.
+pub const ESCAPES: [(f64, f64); 6] = [
+    (-1.0, -1.0),
+    (1.0, 1.0),
+    (-1.0, -0.3),
+    (-0.3, -1.0),
+    (1.0, 0.3),
+    (0.3, 1.0),
+];
 
 /// Eq 1's I of proximity CS `k` (0 where a restored state names a CS the
 /// layout does not have).
@@ -284,10 +314,24 @@ impl Trainer {
             cleared: 0,
             contact_cleared: false,
             turn_sign: 1.0,
+            failures: 0,
+            escape: ESCAPES[0],
+            finished: false,
+            fresh: true,
             reference: vec![0.0; rear],
             last: MotorCommand::default(),
             counts: TrainCounts::default(),
         })
+    }
+
+    /// A trainer whose training is already over: the controller drives on
+    /// the frame's own target (`wander`, `goal`), and with `unstuck` a
+    /// contact runs the get-free manoeuvre first.
+    pub fn driving(config: TrainingConfig, ctl: &Controller, period: f64) -> Result<Self, Error> {
+        let mut t = Self::new(config, ctl, period)?;
+        t.phase = Phase::Done;
+        t.finished = true;
+        Ok(t)
     }
 
     /// The settings.
@@ -352,6 +396,7 @@ impl Trainer {
 
     fn start_backing(&mut self, ctl: &Controller, frame: &SensorFrame) {
         self.phase = Phase::Backing;
+        self.escape = ESCAPES[self.failures as usize % ESCAPES.len()];
         self.cleared = 0;
         self.contact_cleared = false;
         self.count = match self.config.manoeuvre {
@@ -400,6 +445,74 @@ impl Trainer {
         }
     }
 
+    /// A cycle after training: drive `cmd`, or on a contact (with `unstuck`)
+    /// start the get-free manoeuvre.
+    fn done_cycle(
+        &mut self,
+        ctl: &Controller,
+        frame: &SensorFrame,
+        cmd: MotorCommand,
+        mut out: TrainStep,
+    ) -> TrainStep {
+        self.last = cmd;
+        out.cmd = cmd;
+        if !frame.collision {
+            self.fresh = true;
+            self.failures = 0;
+        } else if self.config.unstuck {
+            // A stall or a touch: get free, then the controller again. A
+            // contact the last manoeuvre left behind tries the next escape.
+            self.note_contact(self.fresh);
+            self.fresh = false;
+            out.manoeuvre_contact = true;
+            self.counts.manoeuvre_contacts += 1;
+            self.start_backing(ctl, frame);
+            out.cmd = self.backing_motion();
+        }
+        out
+    }
+
+    /// One cycle after training with the command of another controller (a
+    /// hand-wired baseline driven like the network): `cmd` while free, the
+    /// get-free manoeuvre on contact with `unstuck`. Before training is over
+    /// (a trainer not made by [`Trainer::driving`]) it trains `ctl` as `step`.
+    pub fn drive(
+        &mut self,
+        ctl: &mut Controller,
+        frame: &SensorFrame,
+        cmd: MotorCommand,
+    ) -> Result<TrainStep, Error> {
+        if self.phase != Phase::Done {
+            return self.step(ctl, frame);
+        }
+        self.counts.cycles += 1;
+        let out = TrainStep {
+            cmd,
+            phase: Phase::Done,
+            node: self.node,
+            stepped: false,
+            training_collision: false,
+            manoeuvre_contact: false,
+        };
+        Ok(self.done_cycle(ctl, frame, cmd, out))
+    }
+
+    /// A contact that starts a manoeuvre: a fresh one (a UCS onset) starts
+    /// the escapes over; one the last manoeuvre left behind tries the next.
+    fn note_contact(&mut self, onset: bool) {
+        self.failures = if onset {
+            0
+        } else {
+            self.failures.saturating_add(1)
+        };
+    }
+
+    /// This manoeuvre's backing motion at cruise speed.
+    fn backing_motion(&mut self) -> MotorCommand {
+        let v = self.speed;
+        self.motion(v * self.escape.0, v * self.escape.1)
+    }
+
     fn motion(&mut self, left: f64, right: f64) -> MotorCommand {
         let omega = (right - left) / self.base;
         MotorCommand {
@@ -421,7 +534,6 @@ impl Trainer {
         }
         self.counts.cycles += 1;
         let node = self.node;
-        let v = self.speed;
         let mut out = TrainStep {
             cmd: self.last,
             phase: self.phase,
@@ -432,10 +544,9 @@ impl Trainer {
         };
         match self.phase {
             Phase::Done => {
-                out.cmd = ctl.step(frame)?;
+                let cmd = ctl.step(frame)?;
                 out.stepped = true;
-                self.last = out.cmd;
-                return Ok(out);
+                return Ok(self.done_cycle(ctl, frame, cmd, out));
             }
             Phase::Node => {
                 let cmd = if self.config.executed {
@@ -452,6 +563,7 @@ impl Trainer {
                     // manoeuvre) is the manoeuvre's and starts another.
                     out.training_collision = ctl.diagnostics().collision_ucs;
                     out.manoeuvre_contact = !out.training_collision;
+                    self.note_contact(out.training_collision);
                     self.counts.training_collisions += u64::from(out.training_collision);
                     self.counts.manoeuvre_contacts += u64::from(out.manoeuvre_contact);
                     self.next_node();
@@ -459,13 +571,15 @@ impl Trainer {
                         && self.counts.training_collisions >= self.config.collisions;
                     if done {
                         self.phase = Phase::Done;
+                        self.finished = true;
                         out.cmd = self.motion(0.0, 0.0);
                     } else {
                         self.start_backing(ctl, frame);
-                        out.cmd = self.motion(-v, -v);
+                        out.cmd = self.backing_motion();
                     }
                     return Ok(out);
                 }
+                self.failures = 0;
                 self.on_node += 1;
                 if self.on_node >= self.node_cycles {
                     self.next_node();
@@ -485,7 +599,7 @@ impl Trainer {
         self.counts.manoeuvre_contacts += u64::from(frame.collision);
         if self.phase == Phase::Backing {
             if self.back(ctl, frame) {
-                out.cmd = self.motion(-v, -v);
+                out.cmd = self.backing_motion();
                 return Ok(out);
             }
             self.start_turn();
@@ -496,7 +610,11 @@ impl Trainer {
         out.phase = Phase::Turning;
         self.count = self.count.saturating_sub(1);
         if self.count == 0 {
-            self.phase = Phase::Node;
+            self.phase = if self.finished {
+                Phase::Done
+            } else {
+                Phase::Node
+            };
         }
         Ok(out)
     }

@@ -196,7 +196,8 @@ fn target_angle_steers_through_the_map_section5() {
         assert_eq!(cmd.winner as usize, k);
         assert_eq!(cmd.omega, c.geometry().eq10_angular_velocity(k));
     }
-    let left = c.step(&khepera_frame(CLEAR, false, 0.4)).unwrap();
+    // A target to the left (eq 6 through `target_gain`) turns left.
+    let left = c.step(&khepera_frame(CLEAR, false, 1.2)).unwrap();
     assert!(left.omega > 0.0);
 }
 
@@ -311,19 +312,13 @@ fn same_inputs_give_bit_identical_runs() {
     );
 }
 
-/// The Fig 13 preset's eq 9 (`params/khepera_wander.toml`, README "Fig 13 on
-/// the Khepera"): a narrow excitatory Gaussian and a strong conditioned gain.
-fn wander() -> Params {
+/// Eq 9 as printed (one wide Gaussian, the conditioned part at gain 1) with
+/// the trace in the map too: the setting before the defaults wandered.
+fn printed_eq9() -> Params {
     Params {
-        sigma: 5.0,
-        sigma_desired: 2.5,
-        conditioned_gain: 200.0,
-        a: 1.5,
-        w_m: 7.5,
-        m: 0.03,
-        t_y: 0.05,
-        stm_trace: 0.5,
-        trace_role: operant_core::TraceRole::Learning,
+        sigma_desired: 0.0,
+        conditioned_gain: 1.0,
+        trace_role: operant_core::TraceRole::All,
         ..Params::default()
     }
 }
@@ -344,15 +339,17 @@ fn eq9_narrow_desired_gaussian_keeps_straight_on_a_faint_fear_and_turns_on_a_nea
         let near = settle(&mut c, RIGHT);
         ((faint.fear, faint.omega), (near.fear, near.omega))
     };
-    let ((fear, faint), (_, near)) = responses(wander());
+    // The defaults: eq 9's excitatory Gaussian narrow (sigma_desired 2), its
+    // conditioned part at gain 15.
+    let ((fear, faint), (_, near)) = responses(Params::default());
     assert!(fear > 0.0, "the faint obstacle fires fear: {fear}");
     assert_eq!(
         faint, 0.0,
         "but the excitatory Gaussian keeps the robot straight"
     );
     assert!(near > 0.0, "the near one turns it left, away: {near}");
-    // The printed eq 9 with the defaults' flat Gaussian: the faint fear turns too.
-    let ((fear, faint), _) = responses(Params::default());
+    // The printed eq 9, one flat Gaussian at gain 1: the faint fear turns too.
+    let ((fear, faint), _) = responses(printed_eq9());
     assert!(fear > 0.0 && faint > 0.0, "{fear} {faint}");
 }
 
@@ -366,15 +363,15 @@ fn sigma_desired_at_sigma_and_unit_gain_are_eq9_as_printed() {
             .map(|m| (m.omega.to_bits(), m.fear.to_bits(), m.winner))
             .collect::<Vec<_>>()
     };
+    let printed = printed_eq9();
     let same = Params {
-        sigma_desired: Params::default().sigma,
-        conditioned_gain: 1.0,
-        ..Params::default()
+        sigma_desired: printed.sigma,
+        ..printed.clone()
     };
-    assert_eq!(run(Params::default()), run(same));
+    assert_eq!(run(printed.clone()), run(same));
     let other = Params {
         conditioned_gain: 0.01,
-        ..Params::default()
+        ..printed.clone()
     };
-    assert_ne!(run(Params::default()), run(other), "the gain reaches eq 9");
+    assert_ne!(run(printed), run(other), "the gain reaches eq 9");
 }

@@ -11,9 +11,10 @@ use serde::{Deserialize, Serialize};
 use std::path::{Path, PathBuf};
 
 /// (modelIdentifier, body, default scenario): the arena variants.
-pub const VARIANTS: [(&str, &str, &str); 2] = [
+pub const VARIANTS: [(&str, &str, &str); 3] = [
     ("OperantArenaKhepera", "khepera", "khepera_cluttered"),
     ("OperantArenaPioneer", "pioneer", "pioneer_lab"),
+    ("OperantArenaEpuck", "epuck", "epuck_boxes"),
 ];
 
 /// A rise of summed normalised light above this sets `light_increase` (the
@@ -149,10 +150,16 @@ pub fn descriptions() -> Vec<Description> {
                 step_size: body(b).dt,
             },
             vars: table(&body(b), sc).0,
-            make: if b == "pioneer" {
-                |r| Ok(Box::new(ArenaModel::new("pioneer", "pioneer_lab", r)) as Box<dyn Model>)
-            } else {
-                |r| Ok(Box::new(ArenaModel::new("khepera", "khepera_cluttered", r)) as Box<dyn Model>)
+            make: match b {
+                "pioneer" => {
+                    |r| Ok(Box::new(ArenaModel::new("pioneer", "pioneer_lab", r)) as Box<dyn Model>)
+                }
+                "epuck" => {
+                    |r| Ok(Box::new(ArenaModel::new("epuck", "epuck_boxes", r)) as Box<dyn Model>)
+                }
+                _ => |r| {
+                    Ok(Box::new(ArenaModel::new("khepera", "khepera_cluttered", r)) as Box<dyn Model>)
+                },
             },
         })
         .collect()

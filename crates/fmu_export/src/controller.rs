@@ -16,9 +16,10 @@ use std::path::Path;
 
 /// (modelIdentifier, body): the controller variants. The layout is the body's
 /// with every sensor used, so it matches `OperantArena` of the same body.
-pub const VARIANTS: [(&str, &str); 2] = [
+pub const VARIANTS: [(&str, &str); 3] = [
     ("OperantControllerKhepera", "khepera"),
     ("OperantControllerPioneer", "pioneer"),
+    ("OperantControllerEpuck", "epuck"),
 ];
 
 /// The resources file that, when present, holds the start state: a
@@ -29,6 +30,7 @@ pub const START_STATE: &str = "start_state.json";
 pub fn body(name: &str) -> Body {
     match name {
         "pioneer" => Body::pioneer(),
+        "epuck" => Body::epuck(),
         _ => Body::khepera(),
     }
     .all_sensors()
@@ -121,18 +123,11 @@ fn training_from(values: &[(String, Value)], rear: &[usize]) -> Result<TrainingC
     serde_json::from_value(t.clone().into()).map_err(|e| format!("training: {e}"))
 }
 
-/// The controller FMUs' training defaults for `body_name`: the links' explore
-/// protocol (each node executed in turn, one way round the map) with a node
-/// on until the variant's default arena's diagonal is crossed, as
-/// `operant experiment learning-curve --all-sensors --explore` trains.
+/// The controller FMUs' training defaults for `body_name`: section 5's
+/// protocol as every door runs it (`operant_sim::training::protocol`), as
+/// `operant experiment learning-curve --all-sensors` trains.
 pub fn training_defaults(body_name: &str) -> TrainingConfig {
-    let b = body(body_name);
-    let arena = crate::arena::VARIANTS
-        .iter()
-        .find(|v| v.1 == body_name)
-        .and_then(|v| operant_sim::Scenario::builtin(v.2))
-        .expect("every variant's arena is built in");
-    operant_sim::training::explore_config(&b, &arena, 1)
+    operant_sim::training::protocol(&body(body_name), 1)
 }
 
 /// Where each group of variables starts in the table.
@@ -334,10 +329,14 @@ pub fn descriptions() -> Vec<Description> {
                     step_size: Body::khepera().dt,
                 },
                 vars,
-                make: if body_name == "pioneer" {
-                    |r| ControllerModel::new("pioneer", r).map(|m| Box::new(m) as Box<dyn Model>)
-                } else {
-                    |r| ControllerModel::new("khepera", r).map(|m| Box::new(m) as Box<dyn Model>)
+                make: match body_name {
+                    "pioneer" => {
+                        |r| ControllerModel::new("pioneer", r).map(|m| Box::new(m) as Box<dyn Model>)
+                    }
+                    "epuck" => {
+                        |r| ControllerModel::new("epuck", r).map(|m| Box::new(m) as Box<dyn Model>)
+                    }
+                    _ => |r| ControllerModel::new("khepera", r).map(|m| Box::new(m) as Box<dyn Model>),
                 },
             }
         })

@@ -101,7 +101,7 @@ const DEFAULTS: Defaults = Defaults {
     // The longest backing of explore's get-free manoeuvre: a body diameter (70 mm).
     escape_back: 0.07,
     // About the time to cross a 0.6 m x 0.6 m arena's diagonal at 4 cm/s.
-    node_time: 20.0,
+    node_time: 1.0,
     // Turns in place at the simulator's (`operant_sim::training::SIM_TURN_SPEED`): at 1 the trained robot missed the goal test's goal from 2 of 4 training seeds, at 2 from none.
     turn_speed: 2.0,
 };

@@ -45,12 +45,12 @@ fn service() -> (Running, String, tempfile::TempDir) {
 #[test]
 fn explore_through_the_zenoh_service_teaches_the_robot_to_avoid_obstacles() {
     let (running, endpoint, dir) = service();
-    let eval = ["wander", "--learn", "off", "--steps", "500"];
+    let eval = ["wander", "--learn", "off", "--steps", "500", "--no-unstuck"];
     let before = phase(111, &endpoint, "k7", &eval, dir.path());
     assert!(before >= 400, "untrained {before}");
     let mut after = Vec::new();
     for (robot, seed) in [("k7", "11"), ("k8", "12"), ("k9", "13")] {
-        let train = ["explore", "--collisions", "40", "--seed", seed];
+        let train = ["explore", "--collisions", "80", "--seed", seed];
         phase(seed.parse().unwrap(), &endpoint, robot, &train, dir.path());
         after.push(phase(111, &endpoint, robot, &eval, dir.path()));
     }

@@ -42,13 +42,24 @@ fn fig11_the_khepera_learns_to_avoid_obstacles_through_the_wire_protocol() {
     // The simulator's bar (crates/cli/tests/bars.rs): untrained, a run of 500
     // steps is nearly all collision; after training, the median of 5 trials is
     // at most 10. Here every frame and command crosses the protocol on a pty.
+    // All 8 IR and 8 light sensors are CSs, and such a Khepera learns later
+    // than the paper's six front IR: by Fig 11's 80 training collisions (the
+    // simulator's median <= 10 from 65 over 20 trials).
     let dir = tempfile::tempdir().unwrap();
     let mut before = vec![];
     let mut after = vec![];
     for trial in 0..5u64 {
         let w = dir.path().join(format!("w{trial}.json"));
         let w = w.to_str().unwrap();
-        let eval = ["wander", "--learn", "off", "--free-run", "--steps", "500"];
+        let eval = [
+            "wander",
+            "--learn",
+            "off",
+            "--free-run",
+            "--steps",
+            "500",
+            "--no-unstuck",
+        ];
         before.push(phase(dir.path(), 111 + trial, &eval));
         let seed = (11 + trial).to_string();
         phase(
@@ -58,7 +69,7 @@ fn fig11_the_khepera_learns_to_avoid_obstacles_through_the_wire_protocol() {
                 "explore",
                 "--free-run",
                 "--collisions",
-                "40",
+                "80",
                 "--seed",
                 &seed,
                 "--weights",
@@ -74,7 +85,7 @@ fn fig11_the_khepera_learns_to_avoid_obstacles_through_the_wire_protocol() {
         v[v.len() / 2]
     };
     eprintln!(
-        "collision steps per 500: untrained {before:?}, after 40 training collisions {after:?}"
+        "collision steps per 500: untrained {before:?}, after 80 training collisions {after:?}"
     );
     let (b, a) = (median(&mut before.clone()), median(&mut after.clone()));
     assert!(b >= 400, "untrained collision steps {before:?}");

@@ -9,7 +9,7 @@ use crate::brain::{Brain, TrainSpec};
 use crate::options::LinkArgs;
 use crate::robot::{Reading, Robot};
 use crate::stats::{Series, Summary};
-use operant_core::{Controller, Params, SensorFrame, TrainingConfig};
+use operant_core::{Controller, MotorCommand, Params, Phase, SensorFrame, Trainer, TrainingConfig};
 use std::sync::Arc;
 use std::sync::atomic::{AtomicBool, Ordering};
 use std::time::{Duration, Instant};
@@ -268,11 +268,36 @@ fn cycles(
             rear: robot.rear_css(),
             turn_speed: args.turn_speed.unwrap_or(d.turn_speed),
             seed: args.seed,
-            ..TrainingConfig::explore(args.node_time.unwrap_or(d.node_time))
+            node_time: args.node_time.unwrap_or(d.node_time),
+            ..TrainingConfig::default()
         },
         period: tick,
     };
     let mut trainer = None;
+    // `wander` and `goal` get free as training does: a trainer whose training
+    // is over, with a controller of the robot's layout it only reads the
+    // layout and wheels of (the brain, here or remote, drives).
+    let mut unstuck = if args.no_unstuck {
+        None
+    } else {
+        let (layout, wheels) = robot.layout();
+        let shadow = Controller::new(Params::default(), layout, wheels)
+            .map_err(|e| LinkError::Config(e.to_string()));
+        match shadow.and_then(|c| {
+            Trainer::driving(spec.config.clone(), &c, spec.period)
+                .map(|t| (t, c))
+                .map_err(|e| LinkError::Config(e.to_string()))
+        }) {
+            Ok(u) => Some(u),
+            Err(e) => return Cause::Error(e),
+        }
+    };
+    let mut last_cmd = crate::brain::Command {
+        left: 0.0,
+        right: 0.0,
+        omega: 0.0,
+        collision_ucs: None,
+    };
     let mut state = State::new(behaviour, args.goal_tolerance);
     let mut reading = Reading::default();
     let mut frame = SensorFrame::default();
@@ -325,14 +350,40 @@ fn cycles(
             }
             Ok(Plan::Control { target_angle }) => {
                 frame.target_angle = target_angle;
-                let c = match brain.step(&frame) {
-                    Ok(c) => c,
-                    Err(e) => break Cause::Error(e),
+                // While the get-free manoeuvre runs the controller is not stepped.
+                let free = unstuck.as_ref().is_none_or(|u| u.0.phase() == Phase::Done);
+                let c = if free {
+                    match brain.step(&frame) {
+                        Ok(c) => c,
+                        Err(e) => break Cause::Error(e),
+                    }
+                } else {
+                    last_cmd
                 };
-                let ucs = c.collision_ucs.unwrap_or(frame.collision && !last_seen);
+                last_cmd = c;
+                let ucs = free && c.collision_ucs.unwrap_or(frame.collision && !last_seen);
                 s.training_collisions += u64::from(ucs);
                 last_seen = frame.collision;
-                (c.left, c.right)
+                match unstuck.as_mut() {
+                    // Getting unstuck is a behaviour: a stall or a touch runs
+                    // the training protocol's get-free manoeuvre.
+                    Some((t, shadow)) => {
+                        let cmd = MotorCommand {
+                            omega: c.omega,
+                            wheel_left: c.left,
+                            wheel_right: c.right,
+                            ..MotorCommand::default()
+                        };
+                        match t.drive(shadow, &frame, cmd) {
+                            Ok(step) => {
+                                s.manoeuvre_contacts += u64::from(step.manoeuvre_contact);
+                                (step.cmd.wheel_left, step.cmd.wheel_right)
+                            }
+                            Err(e) => break Cause::Error(LinkError::Config(e.to_string())),
+                        }
+                    }
+                    None => (c.left, c.right),
+                }
             }
         };
         let sent = if args.dry_run {

@@ -50,6 +50,11 @@ pub struct LinkArgs {
     /// Wheel speed of explore's turns in place, in cruise speeds (default: the link's).
     #[arg(long)]
     pub turn_speed: Option<f64>,
+    /// `wander` and `goal` push on at a contact instead of running the
+    /// training protocol's get-free manoeuvre (Fig 11's evaluation: "as soon
+    /// as the robot collides it remains stuck").
+    #[arg(long)]
+    pub no_unstuck: bool,
     /// Goal reached within this distance, m.
     #[arg(long, default_value_t = 0.05)]
     pub goal_tolerance: f64,

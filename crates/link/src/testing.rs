@@ -98,7 +98,7 @@ pub fn fig11_curves(
     per_chunk: u64,
     phase: &mut dyn FnMut(u64, &[&str]) -> u64,
 ) -> (Vec<Vec<u64>>, Vec<u64>) {
-    let eval = ["wander", "--learn", "off", "--steps", "500"];
+    let eval = ["wander", "--learn", "off", "--steps", "500", "--no-unstuck"];
     let per = per_chunk.to_string();
     let mut curves = vec![];
     for trial in 0..trials {

@@ -138,7 +138,9 @@ fn explore_backs_off_and_turns_after_each_collision_and_counts_events() {
         &Signals::none(),
     );
     assert_eq!(s.exit_code, 0, "{}", s.cause);
-    assert_eq!(s.collision_events, 3);
+    assert_eq!(s.training_collisions, 3);
+    // Contacts during the get-free manoeuvre are collision events, not training collisions.
+    assert!(s.collision_events >= 3, "{}", s.collision_events);
     // After the first collision (cycle 60) the next drive backs off at cruise speed.
     let drives: Vec<_> = r.log.iter().filter(|l| l.starts_with("drive")).collect();
     assert_eq!(drives[59], "drive -0.040 -0.040");

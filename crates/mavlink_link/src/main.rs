@@ -88,7 +88,7 @@ const DEFAULTS: Defaults = Defaults {
     period: Duration::from_millis(100),
     // Back off about a small rover's length.
     escape_back: 0.44,
-    node_time: 40.0,
+    node_time: 1.0,
     // Turns in place at cruise speed: `--max-turn` (2 rad/s) clamps a faster turn, and the pymavlink rover learned worse at 2 (median 56 collision steps per 500 at 30 training collisions, 0 at 1).
     turn_speed: 1.0,
 };

@@ -97,7 +97,7 @@ const DEFAULTS: Defaults = Defaults {
     // The simulator's get-free: back off a body diameter (440 mm).
     escape_back: 0.44,
     // About the time to cross the pioneer_lab arena's diagonal at 0.2 m/s.
-    node_time: 40.0,
+    node_time: 1.0,
     // Turns in place at the simulator's (`operant_sim::training::SIM_TURN_SPEED`).
     turn_speed: 2.0,
 };

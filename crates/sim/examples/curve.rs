@@ -1,9 +1,12 @@
 //! Print a Fig 11 learning curve with coverage and Fig 12 selectivity:
-//! `cargo run --release -p operant-sim --example curve [khepera|pioneer] [trials] [params TOML text]`.
+//! `cargo run --release -p operant-sim --example curve [khepera|pioneer|epuck] [trials] [params TOML text]`.
 //! Environment: `SEED` (first seed, 1), `NODE_LIMIT` (steps per node, 0: 1 s),
-//! `FORCED` (training executes the node), `LIGHTS` (keep the Khepera's light
+//! `DESIRED` (training only desires the node; the default executes it), `LIGHTS` (keep the Khepera's light
 //! CSs), `ALL` (every sensor of the body), `EXPLORE` (the links' explore
-//! protocol, `Config::explore`), `BLIND` (the blind get-free manoeuvre), `SUMMARY` (a one-line count of trials meeting the bars), `AT=K` (each
+//! protocol, `Config::explore`), `BLIND` (the blind get-free manoeuvre), `SUMMARY` (a one-line count of trials meeting the bars, Fig 11's
+//! bars over the first five, and at 60 training collisions the Fig 13
+//! numbers), `WANDER` (with `SUMMARY`: Fig 13 as a user runs it, the get-free
+//! manoeuvre on contact, against the Braitenberg avoider), `AT=K` (each
 //! trial's collision steps at K training collisions).
 use operant_sim::{Body, Scenario, fig12, learning_curve};
 fn main() {
@@ -18,6 +21,7 @@ fn main() {
         .unwrap_or_default();
     let (body, sc) = match robot.as_str() {
         "pioneer" => (Body::pioneer(), Scenario::builtin("pioneer_lab").unwrap()),
+        "epuck" => (Body::epuck(), Scenario::builtin("epuck_boxes").unwrap()),
         _ => (
             Body::khepera(),
             Scenario::builtin("khepera_cluttered").unwrap(),
@@ -35,7 +39,7 @@ fn main() {
     };
     let cfg = learning_curve::Config {
         trials,
-        forced: std::env::var("FORCED").is_ok(),
+        forced: std::env::var("DESIRED").is_err(),
         seed: std::env::var("SEED")
             .ok()
             .and_then(|s| s.parse().ok())
@@ -112,6 +116,117 @@ fn main() {
             .map(|t| t.last().map_or(0, |e| e.cells))
             .collect();
         cells.sort();
+        // At 60 training collisions (the Fig 13 bar): collision steps, cells
+        // against a Braitenberg avoider from the same starts, the Fig 12 sign
+        // pattern of the mean weights (the contrast is linear in the weights).
+        let k60 = 60 / cfg.eval_every;
+        let mut c60: Vec<usize> = at(k60);
+        c60.sort();
+        let brait: Vec<learning_curve::Eval> = (0..c.trials.len())
+            .map(|t| {
+                operant_sim::braitenberg::evaluate(
+                    &body,
+                    &sc,
+                    cfg.eval_steps,
+                    learning_curve::eval_seed(cfg.seed + t as u64, 60),
+                )
+            })
+            .collect();
+        let mut ratio: Vec<f64> = c
+            .trials
+            .iter()
+            .zip(&brait)
+            .map(|(tr, b)| tr.get(k60).map_or(0.0, |e| e.cells as f64) / b.cells.max(1) as f64)
+            .collect();
+        ratio.sort_by(f64::total_cmp);
+        let mut bc: Vec<usize> = brait.iter().map(|b| b.cells).collect();
+        let mut bk: Vec<usize> = brait.iter().map(|b| b.collision_steps).collect();
+        bc.sort();
+        bk.sort();
+        println!(
+            "BRAITENBERG cells median {} collision-steps median {}",
+            bc[bc.len() / 2],
+            bk[bk.len() / 2]
+        );
+        let (l, r) = tr.iter().fold((0.0, 0.0), |(l, r), t| {
+            let (a, b) = fig12::side_groups(t.controller.state(), &h);
+            (l + a, r + b)
+        });
+        println!(
+            "AT60 collision-steps median {} coverage/braitenberg median {:.2} mean-weights fig12 {} (left {:.3} right {:.3})",
+            c60[c60.len() / 2],
+            ratio[ratio.len() / 2],
+            l > 0.0 && r > 0.0,
+            l / tr.len() as f64,
+            r / tr.len() as f64
+        );
+        // Fig 11's bars as `reproduce` judges them: the first five trials.
+        let five = learning_curve::summarise(&c.trials[..c.trials.len().min(5)], cfg.eval_every);
+        let first = five
+            .iter()
+            .find(|p| p.median <= 10.0 && p.training_collisions > 0)
+            .map_or("never".to_string(), |p| p.training_collisions.to_string());
+        let worst80 = five
+            .iter()
+            .find(|p| p.training_collisions == 80)
+            .map_or(usize::MAX, |p| p.max);
+        println!(
+            "FIG11x5 untrained {} first<=10 at {first} worst@80 {worst80}",
+            five[0].median
+        );
+        // Fig 13 as a user runs it: wander with the get-free manoeuvre, the
+        // network trained to 60 collisions against Braitenberg, same starts.
+        if std::env::var("WANDER").is_ok() {
+            use operant_sim::wander::{Pilot, evaluate};
+            let starts = |t: usize| learning_curve::eval_seed(cfg.seed + t as u64, 60);
+            let nets: Vec<learning_curve::Eval> = tr
+                .iter()
+                .enumerate()
+                .map(|(t, x)| {
+                    let c = x.kept.as_ref().unwrap_or(&x.controller);
+                    evaluate(
+                        c,
+                        Pilot::Network,
+                        &body,
+                        &sc,
+                        cfg.eval_steps,
+                        starts(t),
+                        true,
+                    )
+                })
+                .collect();
+            let brs: Vec<learning_curve::Eval> = tr
+                .iter()
+                .enumerate()
+                .map(|(t, x)| {
+                    evaluate(
+                        &x.controller,
+                        Pilot::Braitenberg,
+                        &body,
+                        &sc,
+                        cfg.eval_steps,
+                        starts(t),
+                        true,
+                    )
+                })
+                .collect();
+            let med = |mut v: Vec<f64>| {
+                v.sort_by(f64::total_cmp);
+                v[v.len() / 2]
+            };
+            println!(
+                "WANDER net coll {} cells {} | braitenberg coll {} cells {} | coverage ratio median {:.2}",
+                med(nets.iter().map(|e| e.collision_steps as f64).collect()),
+                med(nets.iter().map(|e| e.cells as f64).collect()),
+                med(brs.iter().map(|e| e.collision_steps as f64).collect()),
+                med(brs.iter().map(|e| e.cells as f64).collect()),
+                med(nets
+                    .iter()
+                    .zip(&brs)
+                    .map(|(n, b)| n.cells as f64 / b.cells.max(1) as f64)
+                    .collect()),
+            );
+        }
         println!(
             "SUMMARY <=10@50 {ok50}/{n} <=25@80 {ok80}/{n} sel>0 {pos}/{n} all-side {all}/{n} cells@80 median {}",
             cells[cells.len() / 2],

@@ -69,8 +69,14 @@ pub struct LightModel {
 pub struct Body {
     /// Name, e.g. "khepera2".
     pub name: String,
-    /// Body radius, m (a disc).
+    /// Body radius, m: the disc's, or with a `shape` the radius of a circle
+    /// about the centre of rotation that holds the whole shape.
     pub radius: f64,
+    /// The body's outline as a convex polygon (x forward, y left, m, about the
+    /// centre of rotation), counter-clockwise; empty: a disc of `radius`.
+    /// Contact is where this outline touches, so a box may be unable to turn.
+    #[serde(default)]
+    pub shape: Vec<[f64; 2]>,
     /// Distance between the wheels, m.
     pub wheel_base: f64,
     /// Largest wheel speed, m/s.
@@ -131,6 +137,11 @@ impl Body {
         Self::from_toml(include_str!("../../../bodies/pioneer.toml")).expect("built-in body")
     }
 
+    /// The built-in e-puck as Enki models it (`bodies/epuck.toml`).
+    pub fn epuck() -> Self {
+        Self::from_toml(include_str!("../../../bodies/epuck.toml")).expect("built-in body")
+    }
+
     fn validate(&self) -> Result<(), crate::Error> {
         let bad = |m: String| Err(crate::Error::Invalid(format!("body {}: {m}", self.name)));
         if !(self.radius > 0.0
@@ -139,6 +150,33 @@ impl Body {
             && self.max_wheel_speed > 0.0)
         {
             return bad("radius, wheel_base, dt and max_wheel_speed must be positive".into());
+        }
+        if !self.shape.is_empty() {
+            if self.shape.len() < 3 {
+                return bad("a shape needs three or more vertices".into());
+            }
+            if let Some(v) = self
+                .shape
+                .iter()
+                .find(|v| v[0].hypot(v[1]) > self.radius + 1e-9)
+            {
+                return bad(format!(
+                    "shape vertex {v:?} lies outside radius {}",
+                    self.radius
+                ));
+            }
+            let n = self.shape.len();
+            let convex_ccw = (0..n).all(|i| {
+                let (a, b, c) = (
+                    self.shape[i],
+                    self.shape[(i + 1) % n],
+                    self.shape[(i + 2) % n],
+                );
+                (b[0] - a[0]) * (c[1] - b[1]) - (b[1] - a[1]) * (c[0] - b[0]) > 0.0
+            });
+            if !convex_ccw {
+                return bad("the shape must be convex and counter-clockwise".into());
+            }
         }
         if let RangeModel::Sonar {
             min_mm,
@@ -179,6 +217,24 @@ impl Body {
             return bad("the IR table needs two or more rows with increasing distance".into());
         }
         Ok(())
+    }
+
+    /// One body diameter, m: the disc's, or the shape's larger extent (length
+    /// or width). The cell of the coverage measure and the trainer's back-off.
+    pub fn diameter(&self) -> f64 {
+        if self.shape.is_empty() {
+            return 2.0 * self.radius;
+        }
+        let extent = |k: usize| {
+            let (lo, hi) = self
+                .shape
+                .iter()
+                .fold((f64::INFINITY, f64::NEG_INFINITY), |(lo, hi), v| {
+                    (lo.min(v[k]), hi.max(v[k]))
+                });
+            hi - lo
+        };
+        extent(0).max(extent(1))
     }
 
     /// Headings (degrees, left positive) of the proximity sensors the controller uses.

@@ -58,28 +58,16 @@ pub fn run(
     let mut world = crate::World::new(body.clone(), scenario, seed);
     let mut frame = SensorFrame::default();
     let mut p = Vec::with_capacity(headings.len());
-    let cell = 2.0 * body.radius;
-    let (mut collision_steps, mut cells) = (0, Vec::with_capacity(steps));
+    let mut tally = crate::learning_curve::Tally::new(body, steps);
     let mut path = Vec::with_capacity(steps + 1);
     path.push([world.pose.x, world.pose.y]);
     for _ in 0..steps {
         world.sense(&mut frame);
         normalised(&frame, &layout, &mut p);
         let (l, r) = wheels(&p, &headings, body.cruise_speed);
-        collision_steps += world.drive(l, r) as usize;
+        let collided = world.drive(l, r);
         path.push([world.pose.x, world.pose.y]);
-        cells.push((
-            (world.pose.x / cell).floor() as i64,
-            (world.pose.y / cell).floor() as i64,
-        ));
+        tally.step(&world, collided);
     }
-    cells.sort_unstable();
-    cells.dedup();
-    (
-        crate::learning_curve::Eval {
-            collision_steps,
-            cells: cells.len(),
-        },
-        path,
-    )
+    (tally.eval(), path)
 }

@@ -77,6 +77,34 @@ impl Segment {
     }
 }
 
+impl Segment {
+    /// Do the two segments cross or touch?
+    pub fn intersects(&self, o: &Segment) -> bool {
+        let (e, f) = (self.b.sub(self.a), o.b.sub(o.a));
+        let side = |e: V2, a: V2, p: V2| e.cross(p.sub(a));
+        let (d1, d2) = (side(e, self.a, o.a), side(e, self.a, o.b));
+        let (d3, d4) = (side(f, o.a, self.a), side(f, o.a, self.b));
+        if ((d1 > 0.0 && d2 < 0.0) || (d1 < 0.0 && d2 > 0.0))
+            && ((d3 > 0.0 && d4 < 0.0) || (d3 < 0.0 && d4 > 0.0))
+        {
+            return true;
+        }
+        // Collinear or touching at an end: a zero-width overlap counts.
+        let on = |s: &Segment, p: V2| s.distance(p) < 1e-12;
+        on(self, o.a) || on(self, o.b) || on(o, self.a) || on(o, self.b)
+    }
+}
+
+/// Is `p` inside (or on) the convex, counter-clockwise polygon `poly`?
+pub fn convex_contains(poly: &[V2], p: V2) -> bool {
+    let n = poly.len();
+    n >= 3
+        && (0..n).all(|i| {
+            let (a, b) = (poly[i], poly[(i + 1) % n]);
+            b.sub(a).cross(p.sub(a)) >= 0.0
+        })
+}
+
 impl Circle {
     /// Distance along the ray to this circle's boundary, if hit from outside.
     pub fn ray(&self, o: V2, d: V2) -> Option<f64> {

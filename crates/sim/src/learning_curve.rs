@@ -34,19 +34,24 @@ pub struct Config {
     pub node_time_limit: usize,
     /// First seed.
     pub seed: u64,
-    /// Training executes the turned-on node (true), or only makes it the
-    /// desired node and lets the map steer (false, the default).
+    /// Training executes the turned-on node (true, the default: every door's
+    /// protocol), or only makes it the desired node and lets the map steer
+    /// (false, section 5 read literally; kept to measure against).
     pub forced: bool,
     /// The order of nodes (`Brief` by default).
     pub protocol: Order,
     /// The get-free manoeuvre (`Sensed` by default).
     pub manoeuvre: Manoeuvre,
+    /// Keep the controller after this many training collisions
+    /// (`Trial::kept`, Fig 13's robot); 0 keeps none.
+    pub keep_at: usize,
 }
 
 impl Config {
-    /// The explore protocol of the links, the FMUs and zenoh's sim-robot: each
-    /// node executed in turn, one way round the map, until a collision or the
-    /// time to cross `scenario`'s diagonal.
+    /// The explore order: each node executed in turn, one way round the map,
+    /// until a collision or the time to cross `scenario`'s diagonal (the
+    /// doors' protocol before the brief order with executed nodes replaced it;
+    /// kept to measure against).
     pub fn explore(self, body: &Body, scenario: &Scenario) -> Self {
         Self {
             forced: true,
@@ -66,9 +71,10 @@ impl Default for Config {
             eval_steps: 500,
             node_time_limit: 0,
             seed: 1,
-            forced: false,
+            forced: true,
             protocol: Order::Brief,
             manoeuvre: Manoeuvre::Sensed,
+            keep_at: 60,
         }
     }
 }
@@ -124,6 +130,48 @@ pub struct Trial {
     pub stalled: bool,
     /// The protocol's counts: training cycles, manoeuvre cycles and contacts.
     pub counts: TrainCounts,
+    /// The controller after `Config::keep_at` training collisions (Fig 13's
+    /// robot), if training got there.
+    pub kept: Option<Controller>,
+}
+
+/// Fig 11's and Fig 13's counts as a run goes: collision steps, and the
+/// cells of one body diameter the robot's centre visits.
+#[derive(Debug, Clone)]
+pub struct Tally {
+    cell: f64,
+    cells: Vec<(i64, i64)>,
+    collision_steps: usize,
+}
+
+impl Tally {
+    /// An empty tally for `body`, room for `steps` steps.
+    pub fn new(body: &Body, steps: usize) -> Self {
+        Self {
+            cell: body.diameter(),
+            cells: Vec::with_capacity(steps),
+            collision_steps: 0,
+        }
+    }
+
+    /// One step: where the robot is after it, and whether it was in collision.
+    pub fn step(&mut self, world: &World, collided: bool) {
+        self.collision_steps += collided as usize;
+        self.cells.push((
+            (world.pose.x / self.cell).floor() as i64,
+            (world.pose.y / self.cell).floor() as i64,
+        ));
+    }
+
+    /// The counts.
+    pub fn eval(mut self) -> Eval {
+        self.cells.sort_unstable();
+        self.cells.dedup();
+        Eval {
+            collision_steps: self.collision_steps,
+            cells: self.cells.len(),
+        }
+    }
 }
 
 /// Run `ctl` with learning off for `steps` steps from a random start (no target).
@@ -138,23 +186,12 @@ pub fn evaluate(
     c.set_learning(false);
     let mut world = World::new(body.clone(), scenario, seed);
     let mut driver = Driver::default();
-    let mut collision_steps = 0;
-    let cell = 2.0 * body.radius;
-    let mut cells = Vec::with_capacity(steps);
+    let mut tally = Tally::new(body, steps);
     for _ in 0..steps {
         let (_, collided) = driver.step(&mut c, &mut world, 0.0);
-        collision_steps += collided as usize;
-        cells.push((
-            (world.pose.x / cell).floor() as i64,
-            (world.pose.y / cell).floor() as i64,
-        ));
+        tally.step(&world, collided);
     }
-    cells.sort_unstable();
-    cells.dedup();
-    Eval {
-        collision_steps,
-        cells: cells.len(),
-    }
+    tally.eval()
 }
 
 /// The true path of an evaluation run (learning off, no target), as `evaluate` drives it.
@@ -206,12 +243,16 @@ pub fn trial(params: &Params, body: &Body, scenario: &Scenario, cfg: &Config, se
     );
     let mut explorer = Explorer::new(&ctl, body, tc).expect("the bodies' layouts train");
     let mut collisions = 0usize;
+    let mut kept = None;
     for _ in 0..STEP_GUARD {
         if collisions >= cfg.max_collisions {
             break;
         }
         if explorer.step(&mut ctl, &mut world).collision_event {
             collisions += 1;
+            if collisions == cfg.keep_at {
+                kept = Some(ctl.clone());
+            }
             if collisions.is_multiple_of(cfg.eval_every) {
                 evals.push(evaluate(
                     &ctl,
@@ -228,6 +269,7 @@ pub fn trial(params: &Params, body: &Body, scenario: &Scenario, cfg: &Config, se
         controller: ctl,
         stalled: collisions < cfg.max_collisions,
         counts: explorer.trainer.counts(),
+        kept,
     }
 }
 

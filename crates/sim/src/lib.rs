@@ -23,6 +23,7 @@ pub mod rng;
 pub mod scenario;
 pub mod target;
 pub mod training;
+pub mod wander;
 pub mod world;
 
 pub use body::Body;

@@ -71,7 +71,7 @@ pub struct Scenario {
 }
 
 /// The scenarios shipped under `scenarios/`, compiled in.
-const BUILTIN: [(&str, &str); 6] = [
+const BUILTIN: [(&str, &str); 7] = [
     (
         "khepera_cluttered",
         include_str!("../../../scenarios/khepera_cluttered.toml"),
@@ -79,6 +79,10 @@ const BUILTIN: [(&str, &str); 6] = [
     (
         "pioneer_lab",
         include_str!("../../../scenarios/pioneer_lab.toml"),
+    ),
+    (
+        "epuck_boxes",
+        include_str!("../../../scenarios/epuck_boxes.toml"),
     ),
     (
         "khepera_lights",

@@ -2,7 +2,7 @@
 //! proportional to the heading error to a goal, computed from odometry, and
 //! the learned avoidance map deviates the robot around obstacles.
 
-use crate::training::Driver;
+use crate::training::Wanderer;
 use crate::{Body, Scenario, World};
 use operant_core::Controller;
 use serde::Serialize;
@@ -22,7 +22,9 @@ pub struct Run {
     pub path: Vec<[f64; 2]>,
 }
 
-/// Drive toward `goal` on odometry with learning off for at most `budget` steps.
+/// Drive toward `goal` on odometry with learning off for at most `budget`
+/// steps; a stall or a touch runs the training protocol's get-free manoeuvre
+/// (`goal` as every door runs it: getting unstuck is a behaviour).
 pub fn run(
     ctl: &Controller,
     body: &Body,
@@ -35,7 +37,7 @@ pub fn run(
     let mut c = ctl.clone();
     c.set_learning(false);
     let mut world = World::new(body.clone(), scenario, seed);
-    let mut driver = Driver::default();
+    let mut wanderer = Wanderer::new(&c, body, true, seed);
     let mut out = Run {
         goal,
         steps: None,
@@ -45,7 +47,7 @@ pub fn run(
     for k in 0..budget {
         let o = world.odometry;
         let err = heading_error(o.x, o.y, o.theta, goal);
-        let (_, collided) = driver.step(&mut c, &mut world, err);
+        let collided = wanderer.step(&mut c, &mut world, err, None);
         out.collision_steps += collided as usize;
         if k % 5 == 0 {
             out.path.push([world.pose.x, world.pose.y]);

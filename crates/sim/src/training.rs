@@ -45,7 +45,7 @@ pub fn config(
         executed,
         node_time: steps.max(1) as f64 * body.dt,
         manoeuvre,
-        back_time: 2.0 * body.radius / body.cruise_speed.abs().max(1e-3),
+        back_time: body.diameter() / body.cruise_speed.abs().max(1e-3),
         rear: rear_css(body),
         turn_speed: SIM_TURN_SPEED,
         seed,
@@ -53,12 +53,22 @@ pub fn config(
     }
 }
 
-/// The explore order (each node executed, one way round the map) with a
-/// node on until `scenario`'s diagonal is crossed: the protocol of the
-/// links, of the controller FMUs' `train` and of zenoh's sim-robot.
-pub fn explore_config(body: &Body, scenario: &Scenario, seed: u64) -> TrainingConfig {
-    let steps = diagonal_steps(body, scenario);
-    config(body, Order::Explore, steps, true, Manoeuvre::Sensed, seed)
+/// Section 5's protocol as every door runs it: the brief order, each node
+/// executed for `NODE_TIME_S` or until a collision, the sensed get-free
+/// manoeuvre. The links, the controller FMUs' `train` and zenoh's sim-robot
+/// use it; measured against the explore order (each node on until the arena's
+/// diagonal is crossed, one way round the map) with the default Params over
+/// 20 trials, it alone gives Fig 12's pattern on the polygon Pioneer and a
+/// robot that wanders (BENCHMARKS.md, "One default").
+pub fn protocol(body: &Body, seed: u64) -> TrainingConfig {
+    config(
+        body,
+        Order::Brief,
+        node_time_limit(body),
+        true,
+        Manoeuvre::Sensed,
+        seed,
+    )
 }
 
 /// A fresh controller, world and explorer for the light experiments
@@ -188,10 +198,10 @@ impl Driver {
 
     /// The step's frame: the sensors, and a collision if the last drive hit
     /// something or a range sensor is at its minimum (section 3's UCS).
-    pub fn sense(&mut self, world: &mut World) -> &SensorFrame {
+    pub fn sense(&mut self, world: &mut World) -> &mut SensorFrame {
         world.sense(&mut self.frame);
         self.frame.collision = self.collided || world.at_minimum_range(&self.frame);
-        &self.frame
+        &mut self.frame
     }
 
     /// Drive `wheels` (left, right) for one period; whether the robot is in
@@ -199,5 +209,52 @@ impl Driver {
     pub fn drive(&mut self, world: &mut World, wheels: (f64, f64)) -> bool {
         self.collided = world.drive(wheels.0, wheels.1);
         self.collided
+    }
+}
+
+/// A robot driven as every door drives it after training (`wander`, `goal`):
+/// the controller on the frame's own target, and on a stall or a touch the
+/// training protocol's get-free manoeuvre (core's `Trainer::driving`).
+#[derive(Debug, Clone)]
+pub struct Wanderer {
+    /// The finished protocol, for its manoeuvre.
+    pub trainer: Trainer,
+    driver: Driver,
+}
+
+impl Wanderer {
+    /// A wanderer for `ctl` in a world of `body`; `unstuck` false pushes on at
+    /// a contact instead (Fig 11's evaluation). `seed` seeds the fresh headings.
+    pub fn new(ctl: &Controller, body: &Body, unstuck: bool, seed: u64) -> Self {
+        let mut tc = config(body, Order::Brief, 1, true, Manoeuvre::Sensed, seed);
+        tc.unstuck = unstuck;
+        Self {
+            trainer: Trainer::driving(tc, ctl, body.dt).expect("the bodies' layouts train"),
+            driver: Driver::default(),
+        }
+    }
+
+    /// One period toward `target_angle` with `ctl`, or `pilot`'s command when
+    /// given (a hand-wired controller on the same frame); whether the robot is
+    /// in collision after the move.
+    pub fn step(
+        &mut self,
+        ctl: &mut Controller,
+        world: &mut World,
+        target_angle: f64,
+        pilot: Option<&mut dyn FnMut(&SensorFrame) -> MotorCommand>,
+    ) -> bool {
+        let frame = self.driver.sense(world);
+        frame.target_angle = target_angle;
+        let s = match pilot {
+            None => self.trainer.step(ctl, frame),
+            Some(p) => {
+                let cmd = p(frame);
+                self.trainer.drive(ctl, frame, cmd)
+            }
+        }
+        .expect("simulated frames fit the layout");
+        self.driver
+            .drive(world, (s.cmd.wheel_left, s.cmd.wheel_right))
     }
 }

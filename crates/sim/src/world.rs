@@ -2,7 +2,7 @@
 //! No allocation per step; all randomness from the seeded `Rng`.
 
 use crate::body::{Body, RangeModel};
-use crate::geometry::{Circle, Segment, V2};
+use crate::geometry::{Circle, Segment, V2, convex_contains};
 use crate::rng::Rng;
 use crate::scenario::Scenario;
 use operant_core::SensorFrame;
@@ -55,6 +55,9 @@ pub struct World {
     /// read from the body's poses at construction.
     prox_axes: Vec<V2>,
     light_axes: Vec<V2>,
+    /// The body's outline at the pose being tested (scratch, `shape` bodies only).
+    #[serde(skip)]
+    outline: Vec<V2>,
 }
 
 impl World {
@@ -100,6 +103,7 @@ impl World {
             beam: (half.cos(), half.sin()),
             prox_axes,
             light_axes,
+            outline: Vec::new(),
         };
         w.random_start();
         w
@@ -206,7 +210,11 @@ impl World {
 
     /// Collect the obstacles within sensing reach of the robot's centre.
     fn gather_near(&mut self) {
-        let p = V2::new(self.pose.x, self.pose.y);
+        self.gather_near_at(V2::new(self.pose.x, self.pose.y));
+    }
+
+    /// Collect the obstacles within sensing reach of `p`.
+    fn gather_near_at(&mut self, p: V2) {
         let reach = self.reach;
         self.gathered_at = p;
         self.near_segments.clear();
@@ -340,6 +348,16 @@ impl World {
         self.time += dt;
         self.move_lights();
         let p = V2::new(next.x, next.y);
+        if !self.body.shape.is_empty() {
+            // A polygon: any motion, turning in place too, that would make the
+            // outline overlap an obstacle is refused (the wheels stall).
+            let blocked =
+                self.clearance_for_move(p) < self.body.radius && self.outline_touches(next);
+            if !blocked {
+                self.pose = next;
+            }
+            return blocked;
+        }
         let moved = (next.x - self.pose.x).abs() + (next.y - self.pose.y).abs() > 0.0;
         if moved && self.clearance_for_move(p) < self.body.radius {
             self.pose.theta = next.theta; // turning in place is still possible
@@ -348,6 +366,39 @@ impl World {
             self.pose = next;
             false
         }
+    }
+
+    /// Does the body's outline (`Body::shape`) at `pose` touch an obstacle?
+    fn outline_touches(&mut self, pose: Pose2) -> bool {
+        let g = self.gathered_at;
+        // The near lists hold every obstacle the outline could reach, or gather again.
+        if (pose.x - g.x).hypot(pose.y - g.y).is_nan()
+            || (pose.x - g.x).hypot(pose.y - g.y) + self.body.radius > self.reach
+        {
+            self.gather_near_at(V2::new(pose.x, pose.y));
+        }
+        let (s, c) = pose.theta.sin_cos();
+        self.outline.clear();
+        self.outline.extend(
+            self.body
+                .shape
+                .iter()
+                .map(|v| V2::new(pose.x + c * v[0] - s * v[1], pose.y + s * v[0] + c * v[1])),
+        );
+        let outline = &self.outline;
+        let n = outline.len();
+        let edges = (0..n).map(|i| Segment {
+            a: outline[i],
+            b: outline[(i + 1) % n],
+        });
+        let (segs, circs) = (&self.near_segments, &self.near_circles);
+        segs.iter().any(|&i| {
+            let o = &self.segments[i];
+            convex_contains(outline, o.a) || edges.clone().any(|e| e.intersects(o))
+        }) || circs.iter().any(|&i| {
+            let o = &self.circles[i];
+            convex_contains(outline, o.c) || edges.clone().any(|e| e.distance(o.c) <= o.r)
+        })
     }
 
     /// Back off a body diameter, then turn in place through a random angle

@@ -168,7 +168,7 @@ fn run(cli: Cli) -> Result<(), String> {
             // The explore order, each node executed until the arena's
             // diagonal is crossed: with the light CSs in the layout, the
             // brief order learns worse (README, "The light-noise reward").
-            let config = operant_sim::training::explore_config(&b, &sc, seed);
+            let config = operant_sim::training::protocol(&b, seed);
             let mut sim = SimRobot::new(b, &sc, seed, config);
             let r = evaluate_train_evaluate(&mut c, &mut sim, train, eval);
             let _ = c.control("learn_on");

@@ -12,7 +12,7 @@ fn a_sim_robot_learns_to_avoid_obstacles_through_the_service() {
     let sc = operant_sim::Scenario::builtin("khepera_cluttered").unwrap();
     let mut c = Client::open(&client_opts, "k1").unwrap();
     // Subscriptions take a moment to reach the other side.
-    let config = operant_sim::training::explore_config(&body, &sc, 1);
+    let config = operant_sim::training::protocol(&body, 1);
     let mut sim = SimRobot::new(body, &sc, 1, config);
     let mut ready = false;
     for _ in 0..50 {
@@ -27,13 +27,13 @@ fn a_sim_robot_learns_to_avoid_obstacles_through_the_service() {
     c.control("learn_off").unwrap();
     let before = sim.run(&mut c, 500).unwrap();
     c.control("learn_on").unwrap();
-    sim.train(&mut c, 50).unwrap();
+    sim.train(&mut c, 80).unwrap();
     c.control("learn_off").unwrap();
     let after = sim.run(&mut c, 500).unwrap();
     assert!(before >= 400, "untrained: {before} collision steps of 500");
-    assert!(after <= 10, "after 50 training collisions: {after} of 500");
+    assert!(after <= 10, "after 80 training collisions: {after} of 500");
     let st = running.service.lock().unwrap().status("k1", 0.0).unwrap();
-    assert!(st.collisions >= 50 && st.malformed == 0, "{st:?}");
+    assert!(st.collisions >= 80 && st.malformed == 0, "{st:?}");
     running.stop().unwrap();
 }
 
@@ -43,12 +43,12 @@ fn a_sim_robot_learns_to_avoid_obstacles_through_the_service() {
 #[test]
 fn training_through_the_service_learns_what_the_simulator_learns_bit_for_bit() {
     use operant_core::{Controller, Params};
-    use operant_sim::training::{Explorer, explore_config};
+    use operant_sim::training::{Explorer, protocol};
     let (running, client_opts) = serve_loopback(Config::default()).unwrap();
     let body = operant_sim::Body::khepera().all_sensors();
     let sc = operant_sim::Scenario::builtin("khepera_cluttered").unwrap();
     let (seed, collisions) = (4, 20);
-    let cfg = explore_config(&body, &sc, seed);
+    let cfg = protocol(&body, seed);
     let mut c = Client::open(&client_opts, "twin").unwrap();
     // Wait until the service answers (its control queryable replies even
     // before the robot exists), so that no training frame is lost.

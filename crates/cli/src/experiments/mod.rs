@@ -61,7 +61,7 @@ impl Robot {
     /// collisions (Fig 11's axis) for the Khepera, to 60 (section 5's "about
     /// 60") for the Pioneer, whose trained robot meets an obstacle only every
     /// few thousand steps in the lab's wide spaces; `ctx.explore` picks the
-    /// links' explore protocol.
+    /// explore order.
     pub fn protocol(
         self,
         ctx: &Ctx,
@@ -106,12 +106,15 @@ pub struct Ctx {
     pub seed: u64,
     /// Trials (seeds) per experiment.
     pub trials: usize,
+    /// Trials of Figs 12 and 13 (the wander run, 60 training collisions).
+    pub wander_trials: usize,
     /// Robots for `learning-curve` and `weights`.
     pub robots: Vec<Robot>,
     /// Use every sensor of the body, not the paper's six front ones (the
     /// layout of the FMUs' controller variants).
     pub all_sensors: bool,
-    /// Train with the links' explore protocol (`learning_curve::Config::explore`).
+    /// Train with the explore order (`learning_curve::Config::explore`), the
+    /// doors' protocol before the brief order with executed nodes.
     pub explore: bool,
     /// Called with a short message as work progresses.
     pub progress: Box<dyn Fn(&str) + Send + Sync>,
@@ -126,7 +129,7 @@ pub fn run(name: &str, ctx: &Ctx) -> Result<Vec<Report>, String> {
             .iter()
             .map(|&r| learning_curve::run(ctx, r))
             .collect()),
-        "wander" => Ok(vec![wander::run(ctx)]),
+        "wander" => Ok(ctx.robots.iter().map(|&r| wander::run(ctx, r)).collect()),
         "weights" => Ok(ctx.robots.iter().map(|&r| weights::run(ctx, r)).collect()),
         "approach" => Ok(vec![approach::run(ctx)]),
         "multi-drive" => Ok(vec![multi_drive::run(ctx)]),

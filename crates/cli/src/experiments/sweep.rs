@@ -5,7 +5,7 @@ use super::learning_curve::first_at_most;
 use super::{Ctx, Robot};
 use crate::plot::{Figure, Series};
 use crate::report::{Claim, Plot, Report, csv};
-use operant_core::{Credit, MapLearning, Params, TraceRole};
+use operant_core::{Credit, DriveDecay, MapLearning, Params, TraceRole};
 use operant_sim::{fig12, learning_curve, par};
 use serde::Serialize;
 
@@ -15,8 +15,8 @@ pub struct Variant {
     pub name: String,
     /// Parameters.
     pub params: Params,
-    /// Training executes the turned-on node (the default protocol only makes it
-    /// the desired node).
+    /// Training executes the turned-on node (the default protocol), or only
+    /// makes it the desired node.
     pub forced: bool,
     /// Also run the approach test (the rows that change eq 1, where light
     /// CSs are affected as much as proximity CSs).
@@ -59,9 +59,10 @@ pub fn variants(base: &Params) -> Vec<Variant> {
     }
     out.push(v("stm_trace=0 (eq 1 exactly)", &|p| p.stm_trace = 0.0));
     out.push(v("stm_trace=0.9", &|p| p.stm_trace = 0.9));
-    out.push(v("trace_role=learning", &|p| {
-        p.trace_role = TraceRole::Learning
-    }));
+    out.push(v(
+        "trace_role=all (the trace in the drives and the map too)",
+        &|p| p.trace_role = TraceRole::All,
+    ));
     out.push(v("trace_freeze_on_collision=false", &|p| {
         p.trace_freeze_on_collision = false
     }));
@@ -74,15 +75,35 @@ pub fn variants(base: &Params) -> Vec<Variant> {
     out.push(v("nodes=11 (the paper's N)", &|p| p.nodes = 11));
     out.push(v("sigma=5", &|p| p.sigma = 5.0));
     out.push(v("w_m=3", &|p| p.w_m = 3.0));
-    if let Some(wander) = super::wander::params() {
-        // Eq 9's two options and the trace as Fig 13's preset sets them.
-        let mut w = v("the wander preset (params/khepera_wander.toml)", &|_| {});
-        w.params = wander;
-        out.push(w);
+    out.push(v(
+        "sigma_desired=0 (eq 9's Gaussian as wide as eq 8's)",
+        &|p| p.sigma_desired = 0.0,
+    ));
+    for g in [1.0, 10.0, 20.0, 30.0] {
+        out.push(v(&format!("conditioned_gain={g}"), &|p| {
+            p.conditioned_gain = g
+        }));
     }
-    let mut forced = v("training executes the node (forced)", &|_| {});
-    forced.forced = true;
-    out.push(forced);
+    out.push(v(
+        "sigma_desired=0, conditioned_gain=1 (eq 9 as printed)",
+        &|p| {
+            p.sigma_desired = 0.0;
+            p.conditioned_gain = 1.0
+        },
+    ));
+    out.push(v("cs_threshold=0.05", &|p| p.cs_threshold = 0.05));
+    out.push(v("reward_floor=0 (a rise in the dark rewards)", &|p| {
+        p.reward_floor = 0.0
+    }));
+    out.push(v("drive_decay=firing", &|p| {
+        p.drive_decay = DriveDecay::Firing
+    }));
+    let mut desired = v(
+        "training only desires the node (section 5 read literally)",
+        &|_| {},
+    );
+    desired.forced = false;
+    out.push(desired);
     let mut long = v(
         "each node on for the arena's diagonal crossing (21 s), not 1 s",
         &|_| {},
@@ -123,6 +144,11 @@ pub struct Row {
     pub max_at_80: usize,
     /// Median cells covered at 80.
     pub cells_at_80: f64,
+    /// Fig 13's measure at 80: median collision steps per 500 wandering
+    /// (the get-free manoeuvre on contact)...
+    pub wander_collisions: f64,
+    /// ...and median cells covered over a Braitenberg avoider's, same starts.
+    pub wander_coverage: f64,
     /// Mean Fig 12 selectivity over trials.
     pub selectivity: f64,
     /// Trials with every side CS selective.
@@ -154,8 +180,8 @@ pub fn run(ctx: &Ctx) -> Report {
             cfg
         };
         let body = if var.light_css { &with_lights } else { &body };
-        // Through the process's memo: the default row and the wander preset's
-        // are the `learning-curve` and `wander` experiments' own runs.
+        // Through the process's memo: the default row is the `learning-curve`
+        // experiment's own run.
         let run = super::learning_curve::trained_with(&var.params, body, &scenario, &cfg);
         let (curve, trials) = (&run.0, &run.1);
         let at = |c: usize| curve.points.iter().find(|p| p.training_collisions == c);
@@ -163,6 +189,8 @@ pub fn run(ctx: &Ctx) -> Report {
             .iter()
             .map(|t| fig12::selectivity(t.controller.state(), &headings))
             .collect();
+        let (wander_collisions, wander_coverage) =
+            fig13(&trials[..], body, &scenario, cfg.seed, cfg.max_collisions);
         let row = Row {
             variant: var.name.clone(),
             untrained: curve.points.first().map_or(0.0, |p| p.median),
@@ -170,6 +198,8 @@ pub fn run(ctx: &Ctx) -> Report {
             median_at_50: at(50).map_or(f64::NAN, |p| p.median),
             max_at_80: at(80).map_or(usize::MAX, |p| p.max),
             cells_at_80: at(80).map_or(f64::NAN, |p| p.cells),
+            wander_collisions,
+            wander_coverage,
             selectivity: sel.iter().sum::<f64>() / sel.len().max(1) as f64,
             all_side: trials
                 .iter()
@@ -205,7 +235,7 @@ pub fn run(ctx: &Ctx) -> Report {
         "default",
         "stm_trace=0 (eq 1 exactly)",
         "map_learning=drive_firing (as printed)",
-        "training executes the node (forced)",
+        "training only desires the node (section 5 read literally)",
         "Params::literal() (the printed equations)",
     ];
     let series = results
@@ -231,6 +261,8 @@ pub fn run(ctx: &Ctx) -> Report {
             r.median_at_50.to_string(),
             r.max_at_80.to_string(),
             r.cells_at_80.to_string(),
+            r.wander_collisions.to_string(),
+            r.wander_coverage.to_string(),
             r.selectivity.to_string(),
             r.all_side.to_string(),
             r.approach_reached.map_or(String::new(), |a| a.to_string()),
@@ -255,6 +287,8 @@ pub fn run(ctx: &Ctx) -> Report {
                     "median_at_50",
                     "max_at_80",
                     "cells_at_80",
+                    "wander_collisions",
+                    "wander_coverage",
                     "selectivity",
                     "all_side",
                     "approach_reached",
@@ -277,4 +311,32 @@ pub fn run(ctx: &Ctx) -> Report {
         }],
         claims,
     }
+}
+
+/// Fig 13's measure for trained `trials`: median collision steps per 500
+/// wandering with the get-free manoeuvre, and median cells over a Braitenberg
+/// avoider's with the same manoeuvre from the same starts.
+fn fig13(
+    trials: &[learning_curve::Trial],
+    body: &operant_sim::Body,
+    scenario: &operant_sim::Scenario,
+    seed: u64,
+    collisions: usize,
+) -> (f64, f64) {
+    use operant_sim::wander::{Pilot, evaluate};
+    let (mut coll, mut cover) = (Vec::new(), Vec::new());
+    for (t, trial) in trials.iter().enumerate() {
+        let start = learning_curve::eval_seed(seed + t as u64, collisions);
+        let c = &trial.controller;
+        let net = evaluate(c, Pilot::Network, body, scenario, 500, start, true);
+        let b = evaluate(c, Pilot::Braitenberg, body, scenario, 500, start, true);
+        coll.push(net.collision_steps as f64);
+        cover.push(net.cells as f64 / b.cells.max(1) as f64);
+    }
+    coll.sort_by(f64::total_cmp);
+    cover.sort_by(f64::total_cmp);
+    (
+        learning_curve::median(&coll),
+        learning_curve::median(&cover),
+    )
 }

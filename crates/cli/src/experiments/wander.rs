@@ -1,79 +1,203 @@
-//! Fig 13 on the Khepera: the Fig 11 protocol and evaluation with the wander
-//! preset (`params/khepera_wander.toml`), whose trained robot moves through the
-//! cluttered arena instead of turning in place as the defaults' does.
+//! Fig 13: after 60 training collisions the robot wanders a cluttered room
+//! without touching anything. Judged as a degenerate robot cannot game it:
+//! collision steps AND ground covered (cells of one body diameter) in 500
+//! steps of wandering as a user runs it (the get-free manoeuvre on a stall or
+//! a touch), beside a hand-wired Braitenberg avoider with the same manoeuvre
+//! from the same starts, and the untrained network. 20 trials per robot.
 
-use super::{Ctx, Robot, learning_curve};
-use crate::report::{Claim, Report};
-use operant_core::Params;
+use super::{Ctx, Robot, median};
+use crate::plot::{Figure, Path2};
+use crate::report::{Claim, Plot, Report, csv};
+use operant_core::Controller;
+use operant_sim::learning_curve::{self, Config, Eval};
+use operant_sim::wander::{self as w, Pilot};
+use operant_sim::{Body, Scenario, par};
 
-/// The preset as shipped (compiled in, so `reproduce` needs no files).
-pub const PRESET: &str = include_str!("../../../../params/khepera_wander.toml");
+/// Training collisions before the robot is judged (section 5: "about 60").
+pub const COLLISIONS: usize = 60;
+/// Wandering steps judged (Fig 11's 500).
+pub const STEPS: usize = 500;
+/// The bars of Fig 13: median collision steps per 500 at most this...
+pub const MAX_COLLISION_STEPS: f64 = 10.0;
+/// ...and median cells covered at least this fraction of the Braitenberg
+/// avoider's from the same starts.
+pub const MIN_COVERAGE: f64 = 0.75;
 
-/// The preset's Params; `None` if the shipped file does not parse or validate.
-pub fn params() -> Option<Params> {
-    let p: Params = toml::from_str(PRESET).ok()?;
-    p.validate().ok().map(|_| p)
+/// The Fig 13 run for `body` in `scenario`: `ctx.wander_trials` trials
+/// (seeds from `ctx.seed`) of the default protocol to 60 training
+/// collisions, evaluated only there. Fig 12's weights come from it too.
+pub fn protocol(ctx: &Ctx) -> Config {
+    Config {
+        trials: ctx.wander_trials,
+        seed: ctx.seed,
+        max_collisions: COLLISIONS,
+        eval_every: COLLISIONS,
+        keep_at: COLLISIONS,
+        ..Default::default()
+    }
 }
 
-/// Train and evaluate the Khepera with the preset (`ctx.params` is not used).
-pub fn run(ctx: &Ctx) -> Report {
-    let Some(params) = params() else {
-        return Report {
-            name: "wander_khepera".into(),
-            title: "Fig 13 on the Khepera: the wander preset".into(),
-            json: serde_json::Value::Null,
-            data: vec![],
-            plots: vec![],
-            claims: vec![Claim::bar(
-                "the shipped preset loads",
-                "-",
-                "no".into(),
-                false,
-            )],
-        };
+/// One trial's three wanders from the same start: trained, Braitenberg, untrained.
+struct Trial {
+    trained: Eval,
+    braitenberg: Eval,
+    untrained: Eval,
+}
+
+/// Fig 13 for one robot.
+pub fn run(ctx: &Ctx, robot: Robot) -> Report {
+    let (body, scenario) = robot.setup_for(ctx);
+    let cfg = protocol(ctx);
+    let run = super::learning_curve::trained(ctx, &body, &scenario, &cfg);
+    let controllers: Vec<&Controller> = run
+        .1
+        .iter()
+        .map(|t| t.kept.as_ref().unwrap_or(&t.controller))
+        .collect();
+    let (layout, wheels) = body.layout();
+    let fresh = Controller::new(ctx.params.clone(), layout, wheels).expect("valid params");
+    let start = |t: usize| learning_curve::eval_seed(cfg.seed + t as u64, COLLISIONS);
+    let wander = |c: &Controller, p: Pilot, t: usize| {
+        w::evaluate(c, p, &body, &scenario, STEPS, start(t), true)
     };
-    let c = Ctx {
-        params,
-        seed: ctx.seed,
-        trials: ctx.trials,
-        robots: vec![Robot::Khepera],
-        all_sensors: ctx.all_sensors,
-        explore: ctx.explore,
-        progress: Box::new(|_| {}),
+    let trials: Vec<Trial> = par::map(controllers.len(), |t| Trial {
+        trained: wander(controllers[t], Pilot::Network, t),
+        braitenberg: wander(&fresh, Pilot::Braitenberg, t),
+        untrained: wander(&fresh, Pilot::Network, t),
+    });
+    let med = |f: &dyn Fn(&Trial) -> f64| median(&trials.iter().map(f).collect::<Vec<_>>());
+    let collisions = med(&|t| t.trained.collision_steps as f64);
+    let coverage = med(&|t| t.trained.cells as f64 / t.braitenberg.cells.max(1) as f64);
+    let (cells, cells_b, cells_0) = (
+        med(&|t| t.trained.cells as f64),
+        med(&|t| t.braitenberg.cells as f64),
+        med(&|t| t.untrained.cells as f64),
+    );
+    let (coll_b, coll_0) = (
+        med(&|t| t.braitenberg.collision_steps as f64),
+        med(&|t| t.untrained.collision_steps as f64),
+    );
+    let reached = run.1.iter().filter(|t| t.kept.is_some()).count();
+    let mut claims = vec![
+        Claim::bar(
+            "collision steps per 500 wandering after 60 training collisions (median trial)",
+            "the robot wanders a cluttered room while avoiding collisions (Fig 13)",
+            format!(
+                "{collisions} (Braitenberg avoider {coll_b}, untrained {coll_0}; {} trials)",
+                trials.len()
+            ),
+            collisions <= MAX_COLLISION_STEPS,
+        ),
+        Claim::bar(
+            "cells covered against a Braitenberg avoider from the same starts (median ratio)",
+            "it wanders, not turns in place (Fig 13)",
+            format!(
+                "{coverage:.2} ({cells} cells; Braitenberg {cells_b}, untrained {cells_0}; turning in place covers 1-2)"
+            ),
+            coverage >= MIN_COVERAGE,
+        ),
+    ];
+    if reached < trials.len() {
+        claims.push(Claim::bar(
+            "trials that reached 60 training collisions",
+            "all",
+            format!("{reached} of {}", trials.len()),
+            false,
+        ));
+    }
+    let name = format!("wander_{}", robot.name());
+    let rows = trials.iter().enumerate().map(|(t, x)| {
+        vec![
+            (cfg.seed + t as u64).to_string(),
+            x.trained.collision_steps.to_string(),
+            x.trained.cells.to_string(),
+            x.braitenberg.collision_steps.to_string(),
+            x.braitenberg.cells.to_string(),
+            x.untrained.collision_steps.to_string(),
+            x.untrained.cells.to_string(),
+        ]
+    });
+    let data = csv(
+        &[
+            "seed",
+            "collision_steps",
+            "cells",
+            "braitenberg_collision_steps",
+            "braitenberg_cells",
+            "untrained_collision_steps",
+            "untrained_cells",
+        ],
+        rows,
+    );
+    Report {
+        title: format!("Fig 13: wandering after training, {}", body.name),
+        json: serde_json::json!({
+            "experiment": "wander",
+            "robot": robot.name(),
+            "body": body.name,
+            "scenario": scenario.name,
+            "config": cfg,
+            "params": ctx.params,
+            "collision_steps": collisions,
+            "coverage": coverage,
+            "trials": trials.iter().map(|t| serde_json::json!({
+                "trained": t.trained, "braitenberg": t.braitenberg, "untrained": t.untrained,
+            })).collect::<Vec<_>>(),
+        }),
+        data: vec![(format!("{name}.csv"), data)],
+        plots: vec![paths_plot(
+            &name,
+            &body,
+            &scenario,
+            controllers[0],
+            &fresh,
+            start(0),
+        )],
+        claims,
+        name,
+    }
+}
+
+/// Trial 1's trained robot and the Braitenberg avoider wandering from the same start.
+fn paths_plot(
+    name: &str,
+    body: &Body,
+    scenario: &Scenario,
+    trained: &Controller,
+    fresh: &Controller,
+    seed: u64,
+) -> Plot {
+    let path = |c: &Controller, p: Pilot| {
+        w::run(c, p, body, scenario, STEPS, seed, true)
+            .1
+            .iter()
+            .map(|q| (q[0], q[1]))
+            .collect::<Vec<_>>()
     };
-    let mut r = learning_curve::run(&c, Robot::Khepera);
-    let rename = |s: &str| {
-        s.replace("learning_curve_khepera", "wander_khepera")
-            .replace("paths_khepera", "paths_khepera_wander")
-    };
-    r.name = rename(&r.name);
-    r.title = "Fig 13 on the Khepera: the wander preset (params/khepera_wander.toml)".into();
-    for (file, _) in &mut r.data {
-        *file = rename(file);
+    let paths = vec![
+        Path2 {
+            label: "trained (60 collisions), learning off".into(),
+            points: path(trained, Pilot::Network),
+            color: 0,
+        },
+        Path2 {
+            label: "Braitenberg avoider".into(),
+            points: path(fresh, Pilot::Braitenberg),
+            color: 5,
+        },
+    ];
+    let marks = paths
+        .iter()
+        .filter_map(|p| p.points.first().map(|&(x, y)| (x, y, p.color)))
+        .collect();
+    Plot {
+        stem: format!("paths_{name}"),
+        figure: Figure::Arena {
+            title: format!("Fig 13: {STEPS} steps wandering, {}", body.name),
+            scenario: scenario.clone(),
+            paths,
+            marks,
+        },
+        caption: "The trained robot (learning off, the get-free manoeuvre on contact) and a hand-wired Braitenberg avoider with the same manoeuvre, from the same start (cross).".into(),
     }
-    for p in &mut r.plots {
-        p.stem = rename(&p.stem);
-        p.caption = format!("{} With the wander preset.", p.caption);
-    }
-    // Fig 11's bars belong to the default Params; here they are information,
-    // and the one bar is that the trained robot wanders without collisions.
-    let last = r
-        .json
-        .get("points")
-        .and_then(|p| p.as_array())
-        .and_then(|p| p.last())
-        .cloned()
-        .unwrap_or_default();
-    let num = |k: &str| last.get(k).and_then(|v| v.as_f64()).unwrap_or(f64::NAN);
-    let (cells, median) = (num("cells"), num("median"));
-    for claim in &mut r.claims {
-        claim.pass = None;
-    }
-    r.claims.push(Claim::bar(
-        "after training, median cells covered in 500 steps (at least 10) and collision steps per 500 (at most 10)",
-        "the robot wanders a cluttered arena while avoiding collisions (Fig 13)",
-        format!("{cells} cells, {median} collision steps"),
-        cells >= 10.0 && median <= 10.0,
-    ));
-    r
 }

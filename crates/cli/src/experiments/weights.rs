@@ -33,10 +33,11 @@ pub fn drive_at_distance(ctl: &Controller, body: &Body, d: f64) -> f64 {
     fear
 }
 
-/// Train `ctx.trials` controllers with the Fig 11 protocol and show their weights.
+/// Fig 13's trained controllers (`wander::protocol`: `ctx.wander_trials`
+/// trials, 60 training collisions) and their weights.
 pub fn run(ctx: &Ctx, robot: Robot) -> Report {
     let (body, scenario) = robot.setup_for(ctx);
-    let cfg = robot.protocol(ctx, &body, &scenario);
+    let cfg = super::wander::protocol(ctx);
     let run = super::learning_curve::trained(ctx, &body, &scenario, &cfg);
     let trials = &run.1;
     let headings = body.used_headings();
