@@ -193,8 +193,6 @@ pub struct Trainer {
     /// Manoeuvres in a row that left the robot in contact: each tries the
     /// next of `ESCAPES` (a box against a wall may not turn in place).
     failures: u32,
-    /// The backing motion of this manoeuvre, in cruise speeds (left, right).
-    escape: (f64, f64),
     /// Training is over: the manoeuvre hands back to the controller (`Done`).
     finished: bool,
     /// The last controller cycle after training was free of contact: the
@@ -315,7 +313,6 @@ impl Trainer {
             contact_cleared: false,
             turn_sign: 1.0,
             failures: 0,
-            escape: ESCAPES[0],
             finished: false,
             fresh: true,
             reference: vec![0.0; rear],
@@ -396,7 +393,6 @@ impl Trainer {
 
     fn start_backing(&mut self, ctl: &Controller, frame: &SensorFrame) {
         self.phase = Phase::Backing;
-        self.escape = ESCAPES[self.failures as usize % ESCAPES.len()];
         self.cleared = 0;
         self.contact_cleared = false;
         self.count = match self.config.manoeuvre {
@@ -507,10 +503,12 @@ impl Trainer {
         };
     }
 
-    /// This manoeuvre's backing motion at cruise speed.
+    /// This manoeuvre's backing motion at cruise speed: the escape its
+    /// failures in a row have reached.
     fn backing_motion(&mut self) -> MotorCommand {
+        let (l, r) = ESCAPES[self.failures as usize % ESCAPES.len()];
         let v = self.speed;
-        self.motion(v * self.escape.0, v * self.escape.1)
+        self.motion(v * l, v * r)
     }
 
     fn motion(&mut self, left: f64, right: f64) -> MotorCommand {

@@ -388,3 +388,69 @@ fn a_trainer_restored_from_hostile_state_errs_or_runs_but_never_panics() {
         }
     }
 }
+
+#[test]
+fn a_driving_trainer_lets_the_controller_drive_and_gets_free_on_a_contact() {
+    let mut c = controller();
+    let mut t = Trainer::driving(config(Order::Brief), &c, PERIOD).unwrap();
+    let mut twin = c.clone();
+    let s = t.step(&mut c, &free()).unwrap();
+    let own = twin.step(&free()).unwrap();
+    assert_eq!((s.phase, s.stepped), (Phase::Done, true));
+    assert_eq!(
+        (s.cmd.wheel_left, s.cmd.wheel_right),
+        (own.wheel_left, own.wheel_right)
+    );
+    // A touch: the controller sees it (and learns from it), the wheels back off.
+    let hit = t
+        .step(&mut c, &frame([900.0, 0.0, 0.0, 0.0], true))
+        .unwrap();
+    assert!(hit.stepped && hit.manoeuvre_contact && !hit.training_collision);
+    assert!(
+        hit.cmd.wheel_left < 0.0 && hit.cmd.wheel_right < 0.0,
+        "{:?}",
+        hit.cmd
+    );
+    // Clear: back for the margin, turn, then the controller again.
+    let rest = steps(&mut t, &mut c, &free(), 60);
+    assert!(rest.iter().any(|s| s.phase == Phase::Turning));
+    assert_eq!(rest.last().unwrap().phase, Phase::Done);
+    assert!(rest.last().unwrap().stepped);
+    // Unstuck off: a contact is the controller's alone.
+    let mut c = controller();
+    let off = TrainingConfig {
+        unstuck: false,
+        ..config(Order::Brief)
+    };
+    let mut t = Trainer::driving(off, &c, PERIOD).unwrap();
+    let s = t
+        .step(&mut c, &frame([900.0, 0.0, 0.0, 0.0], true))
+        .unwrap();
+    assert_eq!(s.phase, Phase::Done);
+    assert!(!s.manoeuvre_contact);
+}
+
+#[test]
+fn manoeuvres_that_end_in_contact_try_the_next_escape() {
+    // A robot that stays in contact whatever it does (a box wedged against
+    // a wall): each manoeuvre backs with the next of `ESCAPES`.
+    let mut c = controller();
+    let mut t = Trainer::driving(config(Order::Brief), &c, PERIOD).unwrap();
+    let stuck = frame([900.0, 0.0, 0.0, 0.0], true);
+    let s = steps(&mut t, &mut c, &stuck, 400);
+    let v = Wheels::khepera().cruise_speed;
+    let mut motions: Vec<(f64, f64)> = s
+        .windows(2)
+        .filter(|w| w[1].phase == Phase::Backing || (w[1].manoeuvre_contact && w[1].stepped))
+        .map(|w| (w[1].cmd.wheel_left / v, w[1].cmd.wheel_right / v))
+        .collect();
+    motions.dedup();
+    let want: Vec<(f64, f64)> = operant_core::training::ESCAPES.to_vec();
+    assert!(motions.len() >= want.len(), "{motions:?}");
+    for (got, want) in motions.iter().zip(&want) {
+        assert!(
+            (got.0 - want.0).abs() < 1e-9 && (got.1 - want.1).abs() < 1e-9,
+            "{motions:?}"
+        );
+    }
+}
