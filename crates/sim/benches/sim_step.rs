@@ -1,7 +1,7 @@
 //! `sim_step`: one robot-step of the simulator (all sensors read, wheels
 //! driven, collisions checked) with a Braitenberg controller, as the Enki
-//! harness in `benches/enki` does it. Baseline in the same run: the
-//! differential-drive integration alone.
+//! harness in `benches/enki` does it, for the Khepera and the octagon
+//! Pioneer. Baseline in the same run: the differential-drive integration alone.
 
 use criterion::{Criterion, Throughput, criterion_group, criterion_main};
 use operant_core::SensorFrame;
@@ -9,12 +9,7 @@ use operant_sim::world::{Pose2, integrate};
 use operant_sim::{Body, Scenario, World, braitenberg};
 use std::hint::black_box;
 
-fn robot_steps(c: &mut Criterion, name: &str, scenario: &str, all_sensors: bool) {
-    let body = if all_sensors {
-        Body::khepera().all_sensors()
-    } else {
-        Body::khepera()
-    };
+fn robot_steps(c: &mut Criterion, name: &str, body: Body, scenario: &str) {
     let sc = Scenario::builtin(scenario).expect("shipped scenario");
     let (layout, _) = body.layout();
     let headings = body.used_headings();
@@ -38,13 +33,23 @@ fn robot_steps(c: &mut Criterion, name: &str, scenario: &str, all_sensors: bool)
 }
 
 fn benches(c: &mut Criterion) {
-    robot_steps(c, "khepera_cluttered", "khepera_cluttered", false);
+    robot_steps(c, "khepera_cluttered", Body::khepera(), "khepera_cluttered");
     robot_steps(
         c,
         "khepera_enki_setup_all_16_sensors",
+        Body::khepera().all_sensors(),
         "khepera_enki_bench",
-        true,
     );
+    // The octagon Pioneer: its outline is tested against the obstacles near
+    // it whenever its centre comes within its bounding radius of one.
+    robot_steps(c, "pioneer_octagon_lab", Body::pioneer(), "pioneer_lab");
+    // Its baseline in the same run: the same Pioneer as a 0.22 m disc.
+    let disc = Body {
+        shape: Vec::new(),
+        radius: 0.22,
+        ..Body::pioneer()
+    };
+    robot_steps(c, "pioneer_disc_lab", disc, "pioneer_lab");
     let mut g = c.benchmark_group("sim_step");
     g.throughput(Throughput::Elements(1));
     let mut pose = Pose2::default();
