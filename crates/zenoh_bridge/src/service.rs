@@ -63,8 +63,9 @@ pub struct Robot {
     stale: bool,
     format: Format,
     /// Section 5's protocol, while the service trains this robot, and the
-    /// request that started it.
-    trainer: Option<(TrainRequest, Trainer)>,
+    /// request that started it; no request: `control` `wander`, the
+    /// protocol's get-free manoeuvre around the controller's own driving.
+    trainer: Option<(Option<TrainRequest>, Trainer)>,
 }
 
 impl Robot {
@@ -85,7 +86,17 @@ impl Robot {
     fn train(&mut self, req: TrainRequest) -> Result<(), String> {
         let t =
             Trainer::new(req.config.clone(), &self.ctl, req.period).map_err(|e| e.to_string())?;
-        self.trainer = Some((req, t));
+        self.trainer = Some((Some(req), t));
+        Ok(())
+    }
+
+    /// Wander (or seek the frames' targets) with the get-free manoeuvre on
+    /// every contact: a trainer whose training is over (`Trainer::driving`),
+    /// with the protocol's defaults and a 0.1 s period.
+    fn wander(&mut self) -> Result<(), String> {
+        let req = TrainRequest::default();
+        let t = Trainer::driving(req.config, &self.ctl, req.period).map_err(|e| e.to_string())?;
+        self.trainer = Some((None, t));
         Ok(())
     }
 }
@@ -251,7 +262,9 @@ impl Service {
             })
         };
         if let Some(req) = &s.train
-            && r.trainer.as_ref().is_none_or(|(old, _)| old != req)
+            && r.trainer
+                .as_ref()
+                .is_none_or(|(old, _)| old.as_ref() != Some(req))
             && let Err(e) = r.train(req.clone())
         {
             return refuse(r, format!("train: {e}"));
@@ -337,7 +350,9 @@ impl Service {
 
     /// `control` operations: `learn_on`, `learn_off`, `reset`, `save`,
     /// `load`, `train` (section 5's protocol with its defaults and a 0.1 s
-    /// period; a frame's `train` field chooses its own) and `train_off`.
+    /// period; a frame's `train` field chooses its own), `wander` (the
+    /// controller drives, the protocol's get-free manoeuvre on a contact) and
+    /// `train_off` (either ends).
     pub fn control(&mut self, robot: &str, op: &str) -> Result<String, String> {
         let file = self.state_file(robot);
         let r = self
@@ -350,6 +365,7 @@ impl Service {
             "reset" => r.ctl.reset(),
             "train" => r.train(TrainRequest::default())?,
             "train_off" | "train off" => r.trainer = None,
+            "wander" => r.wander()?,
             "save" => {
                 let f = file.ok_or("no --state-dir: nowhere to save")?;
                 save(&f, &r.ctl.snapshot())?;
@@ -365,7 +381,7 @@ impl Service {
             other => {
                 return Err(format!(
                     "unknown operation {other:?} (learn_on, learn_off, reset, save, load, \
-                     train, train_off)"
+                     train, wander, train_off)"
                 ));
             }
         }

@@ -240,6 +240,38 @@ fn a_robot_that_asks_to_be_trained_gets_the_protocols_nodes_and_manoeuvre_and_on
 }
 
 #[test]
+fn control_wander_lets_the_controller_drive_and_runs_the_get_free_manoeuvre_on_a_contact() {
+    let mut s = Service::new(Config::default());
+    let dark = vec![500.0; 8];
+    let clear = vec![0.0; 8];
+    let at = |seq: u64, collision: bool| {
+        json(serde_json::json!({
+            "seq": seq, "proximity": clear, "light": dark, "collision": collision
+        }))
+    };
+    let plain = cmd_of(s.on_sense("w1", &at(1, false), 0.0));
+    assert!(plain.training.is_none());
+    s.control("w1", "wander").unwrap();
+    // Free: the controller's own command (straight on at cruise speed).
+    let free = cmd_of(s.on_sense("w1", &at(2, false), 0.1));
+    assert_eq!(free.training.unwrap().phase, operant_core::Phase::Done);
+    assert_eq!(
+        (free.wheel_left, free.wheel_right),
+        (plain.wheel_left, plain.wheel_right)
+    );
+    // A contact: backing, both wheels back, and no training collision.
+    let hit = cmd_of(s.on_sense("w1", &at(3, true), 0.2));
+    assert!(hit.wheel_left < 0.0 && hit.wheel_right < 0.0, "{hit:?}");
+    let t = hit.training.unwrap();
+    assert_eq!((t.training_collisions, t.manoeuvre_contacts), (0, 1));
+    // The manoeuvre turns on the flag, so every frame must carry it.
+    let silent = json(serde_json::json!({"seq": 4, "proximity": clear, "light": dark}));
+    assert!(error_of(s.on_sense("w1", &silent, 0.3)).contains("collision missing"));
+    s.control("w1", "train_off").unwrap();
+    assert!(cmd_of(s.on_sense("w1", &silent, 0.4)).training.is_none());
+}
+
+#[test]
 fn training_refuses_a_frame_without_the_collision_flag_and_a_layout_it_cannot_use() {
     let mut s = Service::new(Config::default());
     let (zeros, dark) = (vec![0.0; 8], vec![500.0; 8]);
