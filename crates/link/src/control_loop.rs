@@ -292,12 +292,6 @@ fn cycles(
             Err(e) => return Cause::Error(e),
         }
     };
-    let mut last_cmd = crate::brain::Command {
-        left: 0.0,
-        right: 0.0,
-        omega: 0.0,
-        collision_ucs: None,
-    };
     let mut state = State::new(behaviour, args.goal_tolerance);
     let mut reading = Reading::default();
     let mut frame = SensorFrame::default();
@@ -358,9 +352,14 @@ fn cycles(
                         Err(e) => break Cause::Error(e),
                     }
                 } else {
-                    last_cmd
+                    // The manoeuvre's own wheels replace it below.
+                    crate::brain::Command {
+                        left: 0.0,
+                        right: 0.0,
+                        omega: 0.0,
+                        collision_ucs: Some(false),
+                    }
                 };
-                last_cmd = c;
                 let ucs = free && c.collision_ucs.unwrap_or(frame.collision && !last_seen);
                 s.training_collisions += u64::from(ucs);
                 last_seen = frame.collision;

@@ -2,11 +2,13 @@
 //!
 //! A fast, deterministic 2D arena for the operant controller: walls, circles
 //! and convex polygons as obstacles, point lights, and robot bodies as data
-//! (`bodies/*.toml`: Khepera II, Pioneer 1). The same seed gives the same run,
-//! bit for bit. `training` is section 5's exploration protocol; `learning_curve`
-//! (Figs 11, 13), `fig12`, `approach` (Figs 5, 15), `multi_drive` (section
-//! 4.2), `target` (section 5) and `hunger` (Fig 9) are the experiments'
-//! protocols, and `braitenberg` the hand-wired reference they are compared to.
+//! (`bodies/*.toml`: Khepera II, the octagon Pioneer 1, Enki's e-puck). The
+//! same seed gives the same run, bit for bit. `training` is section 5's
+//! protocol (and the `Wanderer` that drives a trained robot as the doors do);
+//! `learning_curve` (Fig 11), `wander` (Fig 13), `fig12`, `approach` (Figs 5,
+//! 15), `multi_drive` (section 4.2), `target` (section 5) and `hunger` (Fig 9)
+//! are the experiments' protocols, and `braitenberg` the hand-wired reference
+//! they are compared to.
 #![forbid(unsafe_code)]
 #![warn(missing_docs)]
 

@@ -372,9 +372,9 @@ impl World {
     fn outline_touches(&mut self, pose: Pose2) -> bool {
         let g = self.gathered_at;
         // The near lists hold every obstacle the outline could reach, or gather again.
-        if (pose.x - g.x).hypot(pose.y - g.y).is_nan()
-            || (pose.x - g.x).hypot(pose.y - g.y) + self.body.radius > self.reach
-        {
+        let moved = (pose.x - g.x).hypot(pose.y - g.y);
+        // NaN: nothing gathered yet.
+        if moved.is_nan() || moved + self.body.radius > self.reach {
             self.gather_near_at(V2::new(pose.x, pose.y));
         }
         let (s, c) = pose.theta.sin_cos();

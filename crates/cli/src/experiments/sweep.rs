@@ -189,8 +189,21 @@ pub fn run(ctx: &Ctx) -> Report {
             .iter()
             .map(|t| fig12::selectivity(t.controller.state(), &headings))
             .collect();
-        let (wander_collisions, wander_coverage) =
-            fig13(&trials[..], body, &scenario, cfg.seed, cfg.max_collisions);
+        let (wander_collisions, wander_coverage) = {
+            let (layout, wheels) = body.layout();
+            let fresh = operant_core::Controller::new(var.params.clone(), layout, wheels)
+                .expect("valid params");
+            let trained: Vec<_> = trials.iter().map(|t| &t.controller).collect();
+            let judged = super::wander::judge(
+                &trained,
+                &fresh,
+                body,
+                &scenario,
+                cfg.seed,
+                cfg.max_collisions,
+            );
+            super::wander::bars(&judged)
+        };
         let row = Row {
             variant: var.name.clone(),
             untrained: curve.points.first().map_or(0.0, |p| p.median),
@@ -311,32 +324,4 @@ pub fn run(ctx: &Ctx) -> Report {
         }],
         claims,
     }
-}
-
-/// Fig 13's measure for trained `trials`: median collision steps per 500
-/// wandering with the get-free manoeuvre, and median cells over a Braitenberg
-/// avoider's with the same manoeuvre from the same starts.
-fn fig13(
-    trials: &[learning_curve::Trial],
-    body: &operant_sim::Body,
-    scenario: &operant_sim::Scenario,
-    seed: u64,
-    collisions: usize,
-) -> (f64, f64) {
-    use operant_sim::wander::{Pilot, evaluate};
-    let (mut coll, mut cover) = (Vec::new(), Vec::new());
-    for (t, trial) in trials.iter().enumerate() {
-        let start = learning_curve::eval_seed(seed + t as u64, collisions);
-        let c = &trial.controller;
-        let net = evaluate(c, Pilot::Network, body, scenario, 500, start, true);
-        let b = evaluate(c, Pilot::Braitenberg, body, scenario, 500, start, true);
-        coll.push(net.collision_steps as f64);
-        cover.push(net.cells as f64 / b.cells.max(1) as f64);
-    }
-    coll.sort_by(f64::total_cmp);
-    cover.sort_by(f64::total_cmp);
-    (
-        learning_curve::median(&coll),
-        learning_curve::median(&cover),
-    )
 }

@@ -38,10 +38,42 @@ pub fn protocol(ctx: &Ctx) -> Config {
 }
 
 /// One trial's three wanders from the same start: trained, Braitenberg, untrained.
-struct Trial {
+pub struct Trial {
     trained: Eval,
     braitenberg: Eval,
     untrained: Eval,
+}
+
+/// Each trained controller (trial t, seed `seed + t`) wandering from its
+/// evaluation start after `collisions` training collisions, beside the
+/// Braitenberg avoider and the untrained `fresh` network from the same start.
+pub fn judge(
+    controllers: &[&Controller],
+    fresh: &Controller,
+    body: &Body,
+    scenario: &Scenario,
+    seed: u64,
+    collisions: usize,
+) -> Vec<Trial> {
+    let wander = |c: &Controller, p: Pilot, t: usize| {
+        let start = learning_curve::eval_seed(seed + t as u64, collisions);
+        w::evaluate(c, p, body, scenario, STEPS, start, true)
+    };
+    par::map(controllers.len(), |t| Trial {
+        trained: wander(controllers[t], Pilot::Network, t),
+        braitenberg: wander(fresh, Pilot::Braitenberg, t),
+        untrained: wander(fresh, Pilot::Network, t),
+    })
+}
+
+/// Fig 13's two numbers: median collision steps per 500 wandering, and
+/// median cells covered over the Braitenberg avoider's.
+pub fn bars(trials: &[Trial]) -> (f64, f64) {
+    let med = |f: &dyn Fn(&Trial) -> f64| median(&trials.iter().map(f).collect::<Vec<_>>());
+    (
+        med(&|t| t.trained.collision_steps as f64),
+        med(&|t| t.trained.cells as f64 / t.braitenberg.cells.max(1) as f64),
+    )
 }
 
 /// Fig 13 for one robot.
@@ -57,17 +89,9 @@ pub fn run(ctx: &Ctx, robot: Robot) -> Report {
     let (layout, wheels) = body.layout();
     let fresh = Controller::new(ctx.params.clone(), layout, wheels).expect("valid params");
     let start = |t: usize| learning_curve::eval_seed(cfg.seed + t as u64, COLLISIONS);
-    let wander = |c: &Controller, p: Pilot, t: usize| {
-        w::evaluate(c, p, &body, &scenario, STEPS, start(t), true)
-    };
-    let trials: Vec<Trial> = par::map(controllers.len(), |t| Trial {
-        trained: wander(controllers[t], Pilot::Network, t),
-        braitenberg: wander(&fresh, Pilot::Braitenberg, t),
-        untrained: wander(&fresh, Pilot::Network, t),
-    });
+    let trials = judge(&controllers, &fresh, &body, &scenario, cfg.seed, COLLISIONS);
     let med = |f: &dyn Fn(&Trial) -> f64| median(&trials.iter().map(f).collect::<Vec<_>>());
-    let collisions = med(&|t| t.trained.collision_steps as f64);
-    let coverage = med(&|t| t.trained.cells as f64 / t.braitenberg.cells.max(1) as f64);
+    let (collisions, coverage) = bars(&trials);
     let (cells, cells_b, cells_0) = (
         med(&|t| t.trained.cells as f64),
         med(&|t| t.braitenberg.cells as f64),
