@@ -48,6 +48,18 @@ def cargo_bin(package):
     return exe
 
 
+def zenoh_router(port):
+    """A zenoh router (as zenohd or rmw_zenohd runs one) of eclipse-zenoh's
+    Python binding, listening on loopback `port`; close it when done."""
+    import zenoh
+
+    c = zenoh.Config()
+    c.insert_json5("mode", '"router"')
+    c.insert_json5("listen/endpoints", json.dumps([f"tcp/127.0.0.1:{port}"]))
+    c.insert_json5("scouting/multicast/enabled", "false")
+    return zenoh.open(c)
+
+
 def free_port(kind=socket.SOCK_STREAM):
     """A loopback port free now (TCP by default, `socket.SOCK_DGRAM` for UDP)."""
     s = socket.socket(socket.AF_INET, kind)

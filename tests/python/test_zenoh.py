@@ -11,7 +11,7 @@ import jsonschema
 import pytest
 import zenoh
 
-from conftest import ROOT, cargo_bin, free_port
+from conftest import ROOT, cargo_bin, free_port, zenoh_router
 
 ROBOT = "py1"
 
@@ -194,11 +194,7 @@ def test_through_a_zenoh_router(service_exe, tmp_path):
     own router mode, as zenohd runs it): the robot is a client of the router,
     the service connects to it, and frames are answered through it."""
     rport = free_port()
-    rconf = zenoh.Config()
-    rconf.insert_json5("mode", '"router"')
-    rconf.insert_json5("listen/endpoints", json.dumps([f"tcp/127.0.0.1:{rport}"]))
-    rconf.insert_json5("scouting/multicast/enabled", "false")
-    router = zenoh.open(rconf)
+    router = zenoh_router(rport)
     p = subprocess.Popen(
         [str(service_exe), "--connect", f"tcp/127.0.0.1:{rport}", "serve", "--state-dir", str(tmp_path)],
         stderr=subprocess.PIPE,

@@ -116,14 +116,7 @@ struct SimArgs {
     fault_estop_after: Option<u64>,
 }
 
-const DEFAULTS: Defaults = Defaults {
-    name: "can-link",
-    period: Duration::from_millis(100),
-    escape_back: 0.44,
-    node_time: 1.0,
-    // Turns in place at the simulator's (`operant_sim::training::SIM_TURN_SPEED`).
-    turn_speed: 2.0,
-};
+const DEFAULTS: Defaults = Defaults::pioneer_sized("can-link");
 
 fn main() -> ExitCode {
     let cli = Cli::parse();

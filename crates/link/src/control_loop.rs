@@ -30,6 +30,21 @@ pub struct Defaults {
     pub turn_speed: f64,
 }
 
+impl Defaults {
+    /// A Pioneer-sized robot at the simulator's settings, at 10 Hz: back off
+    /// a body diameter (440 mm), a node stays on 1 s, turns in place at the
+    /// simulator's speed (`operant_sim::training::SIM_TURN_SPEED`).
+    pub const fn pioneer_sized(name: &'static str) -> Self {
+        Self {
+            name,
+            period: Duration::from_millis(100),
+            escape_back: 0.44,
+            node_time: 1.0,
+            turn_speed: 2.0,
+        }
+    }
+}
+
 /// Why the loop ended.
 #[derive(Debug, Clone, PartialEq)]
 pub enum Cause {

@@ -84,13 +84,8 @@ pub fn run(bin: &str, args: &[&str]) -> (i32, String) {
 }
 
 /// Fig 11's protocol through a wire, as the simulator's bars run it:
-/// `trials` trials; before training and after each of `chunks` runs of
-/// `per_chunk` training collisions, a 500-step evaluation with learning off
-/// from a new start. `phase(seed, args)` runs one link process against a
-/// fresh virtual robot (adding what the link needs, e.g. `--free-run` for a
-/// lockstep simulator) and returns its steps in contact; the learned state
-/// goes from phase to phase in a weights file under `dir`. Returns each
-/// trial's curve and the median curve.
+/// `trials` trials of [`fig11_trial`]. Returns each trial's curve and the
+/// median curve.
 pub fn fig11_curves(
     dir: &Path,
     trials: u64,
@@ -98,37 +93,60 @@ pub fn fig11_curves(
     per_chunk: u64,
     phase: &mut dyn FnMut(u64, &[&str]) -> u64,
 ) -> (Vec<Vec<u64>>, Vec<u64>) {
+    let curves: Vec<Vec<u64>> = (0..trials)
+        .map(|t| fig11_trial(dir, t, chunks, per_chunk, phase))
+        .collect();
+    let medians = median_curve(&curves);
+    (curves, medians)
+}
+
+/// One trial of Fig 11's protocol: before training and after each of
+/// `chunks` runs of `per_chunk` training collisions, a 500-step evaluation
+/// with learning off from a new start. `phase(seed, args)` runs one link
+/// process against a fresh virtual robot (adding what the link needs, e.g.
+/// `--free-run` for a lockstep simulator) and returns its steps in contact;
+/// the learned state goes from phase to phase in a weights file under `dir`.
+/// Trials are independent (their own seeds and file): run them in parallel
+/// where the phases allow.
+pub fn fig11_trial(
+    dir: &Path,
+    trial: u64,
+    chunks: u64,
+    per_chunk: u64,
+    phase: &mut dyn FnMut(u64, &[&str]) -> u64,
+) -> Vec<u64> {
     let eval = ["wander", "--learn", "off", "--steps", "500", "--no-unstuck"];
     let per = per_chunk.to_string();
-    let mut curves = vec![];
-    for trial in 0..trials {
-        let w = dir.join(format!("w{trial}.json"));
-        let w = w.to_str().expect("a UTF-8 temporary path");
-        let mut eval_w = eval.to_vec();
-        eval_w.extend(["--weights", w]);
-        let mut curve = vec![phase(1000 * trial, &eval)];
-        for k in 1..=chunks {
-            let seed = (100 * trial + k).to_string();
-            let train = [
-                "explore",
-                "--collisions",
-                &per,
-                "--seed",
-                &seed,
-                "--weights",
-                w,
-            ];
-            phase(100 * trial + k, &train);
-            curve.push(phase(1000 * trial + k, &eval_w));
-        }
-        curves.push(curve);
+    let w = dir.join(format!("w{trial}.json"));
+    let w = w.to_str().expect("a UTF-8 temporary path");
+    let mut eval_w = eval.to_vec();
+    eval_w.extend(["--weights", w]);
+    let mut curve = vec![phase(1000 * trial, &eval)];
+    for k in 1..=chunks {
+        let seed = (100 * trial + k).to_string();
+        let train = [
+            "explore",
+            "--collisions",
+            &per,
+            "--seed",
+            &seed,
+            "--weights",
+            w,
+        ];
+        phase(100 * trial + k, &train);
+        curve.push(phase(1000 * trial + k, &eval_w));
     }
-    let medians = (0..=chunks as usize)
+    curve
+}
+
+/// The median of the curves at each point.
+pub fn median_curve(curves: &[Vec<u64>]) -> Vec<u64> {
+    let n = curves.first().map_or(0, Vec::len);
+    (0..n)
         .map(|k| {
             let mut v: Vec<u64> = curves.iter().map(|c| c[k]).collect();
             v.sort_unstable();
             v[v.len() / 2]
         })
-        .collect();
-    (curves, medians)
+        .collect()
 }

@@ -10,7 +10,7 @@ use pioneer_link::serve::{self, Faults};
 use pioneer_link::virtual_robot::VirtualPioneer;
 use std::path::PathBuf;
 use std::process::ExitCode;
-use std::time::{Duration, Instant};
+use std::time::Instant;
 
 #[derive(Parser)]
 #[command(
@@ -91,16 +91,7 @@ struct SimArgs {
     once: bool,
 }
 
-const DEFAULTS: Defaults = Defaults {
-    name: "pioneer-link",
-    period: Duration::from_millis(100),
-    // The simulator's get-free: back off a body diameter (440 mm).
-    escape_back: 0.44,
-    // About the time to cross the pioneer_lab arena's diagonal at 0.2 m/s.
-    node_time: 1.0,
-    // Turns in place at the simulator's (`operant_sim::training::SIM_TURN_SPEED`).
-    turn_speed: 2.0,
-};
+const DEFAULTS: Defaults = Defaults::pioneer_sized("pioneer-link");
 
 fn main() -> ExitCode {
     let cli = Cli::parse();

@@ -1,0 +1,11 @@
+# One sweep of a planar range finder; angles counter-clockwise, 0 ahead.
+std_msgs/Header header
+float32 angle_min
+float32 angle_max
+float32 angle_increment
+float32 time_increment
+float32 scan_time
+float32 range_min
+float32 range_max
+float32[] ranges
+float32[] intensities
