@@ -3,6 +3,7 @@ version as the Rust crate): frames in, commands matched by seq, state and
 control queryables, and a restart after kill -9 (issue #5)."""
 
 import json
+import os
 import signal
 import subprocess
 import time
@@ -215,3 +216,76 @@ def test_through_a_zenoh_router(service_exe, tmp_path):
         p.send_signal(signal.SIGINT)
         p.wait(timeout=10)
         router.close()
+
+
+def cpu_seconds(pid):
+    """User + system CPU time of a process so far, from /proc."""
+    fields = open(f"/proc/{pid}/stat").read().rsplit(")", 1)[1].split()
+    return (int(fields[11]) + int(fields[12])) / os.sysconf("SC_CLK_TCK")
+
+
+def test_a_flood_of_ids_is_refused_fast_then_forgotten_and_costs_nothing_idle(service_exe, tmp_path):
+    """Issue #20's sequence at the default --max-robots (10,000): 12,000 ids
+    send one frame each. Within 2 s every id past the limit is refused, and
+    a new id's frame then gets its refusal within 100 ms (before this, none
+    came within 3 s); once everything is silent past --forget-after the service
+    idles under 2% of a core with no robot tokens left, and a live robot's
+    round trips are as before. (How long a refusal queued right behind the
+    whole flood waits, in a release build, is a benchmark: BENCHMARKS.md.)"""
+    port = free_port()
+    p = subprocess.Popen(
+        [str(service_exe), "--listen", f"tcp/127.0.0.1:{port}", "serve", "--forget-after", "3", "--save-every", "0"],
+        stderr=subprocess.PIPE,
+    )
+    try:
+        time.sleep(0.5)
+        s = session(port)
+        r = Robot(s)
+        wait_ready(r)
+
+        def rtts(n):
+            out = []
+            for k in range(n):
+                t = time.perf_counter()
+                r.send(k % 10 / 10, k % 10 == 9)
+                out.append(time.perf_counter() - t)
+            return sorted(out)
+
+        before = rtts(300)
+        count = [0]
+        refused = s.declare_subscriber("operant/flood$*/error", lambda _: count.__setitem__(0, count[0] + 1))
+        probes = [s.declare_subscriber(f"operant/probe{j}/error") for j in range(5)]
+        frame = json.dumps({"seq": 1, "time": 0.0, "proximity": [0.0] * 8, "light": [480.0] * 8})
+        time.sleep(0.3)
+        for i in range(12_000):
+            s.put(f"operant/flood{i:05d}/sense", frame, encoding=zenoh.Encoding.APPLICATION_JSON)
+        time.sleep(2.0)  # the flood is in: every id past the limit refused, the 10,000 made
+        for j, sub in enumerate(probes):
+            t = time.perf_counter()
+            s.put(f"operant/probe{j}/sense", frame, encoding=zenoh.Encoding.APPLICATION_JSON)
+            got = None
+            while got is None and time.perf_counter() - t < 5:
+                got = sub.try_recv()
+                time.sleep(0.0005)
+            assert got is not None and "refused" in json.loads(got.payload.to_bytes())["error"]
+            late = time.perf_counter() - t
+            assert late <= 0.1, f"probe {j}: refused after {late:.3f} s"
+            time.sleep(0.02)
+        n = count[0]
+        refused.undeclare()
+        assert n == 12_000 - 9_999, f"{n} refusals (the live robot holds one slot)"
+        time.sleep(5.0)  # all silent (the live robot too) past --forget-after, forgotten at the next check
+        c0, t0 = cpu_seconds(p.pid), time.time()
+        time.sleep(5.0)
+        idle = (cpu_seconds(p.pid) - c0) / (time.time() - t0)
+        assert idle < 0.02, f"idle with only forgotten robots: {idle:.1%} of a core"
+        t = time.time()
+        alive = [str(x.ok.key_expr) for x in s.liveliness().get("operant/*/alive", timeout=5.0) if x.ok]
+        assert time.time() - t < 5.0 and alive == [], f"every robot forgotten, tokens too: {alive[:5]}"
+        after = rtts(300)
+        p99 = lambda v: v[int(0.99 * len(v))]
+        assert p99(after) <= 1.5 * p99(before) + 0.002, f"p99 {p99(before) * 1e3:.2f} ms before, {p99(after) * 1e3:.2f} ms after"
+        s.close()
+    finally:
+        p.send_signal(signal.SIGINT)
+        p.wait(timeout=20)

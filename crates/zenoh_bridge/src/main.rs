@@ -53,6 +53,13 @@ enum Command {
         /// Seconds between saves (0: only on exit).
         #[arg(long, default_value_t = 10.0)]
         save_every: f64,
+        /// Seconds the saves on exit may take (the most recently changed first).
+        #[arg(long, default_value_t = 5.0)]
+        save_budget: f64,
+        /// Seconds of silence after which a robot is forgotten: its state kept
+        /// (saved with --state-dir, else in memory), restored on its next frame.
+        #[arg(long, default_value_t = 60.0)]
+        forget_after: f64,
     },
     /// Write the messages' JSON Schema files (the repo keeps them in schemas/).
     Schemas {
@@ -98,6 +105,8 @@ fn run(cli: Cli) -> Result<(), String> {
         max_robots: 10_000,
         state_dir: None,
         save_every: 10.0,
+        save_budget: 5.0,
+        forget_after: 60.0,
     }) {
         Command::Serve {
             params,
@@ -106,6 +115,8 @@ fn run(cli: Cli) -> Result<(), String> {
             max_robots,
             state_dir,
             save_every,
+            save_budget,
+            forget_after,
         } => {
             let params = match params {
                 Some(f) => operant_store::load_params(&f)?,
@@ -116,12 +127,17 @@ fn run(cli: Cli) -> Result<(), String> {
                 name => Some(preset(name).ok_or_else(|| format!("unknown layout {name:?}"))?),
             };
             o.save_every = save_every;
+            o.save_budget = save_budget;
+            if forget_after.is_nan() || forget_after <= 0.0 {
+                return Err("--forget-after: seconds > 0 (inf: never)".into());
+            }
             let config = Config {
                 params,
                 default_layout,
                 watchdog,
                 state_dir,
                 max_robots,
+                forget_after,
             };
             let quit = Arc::new(AtomicBool::new(false));
             let q = quit.clone();

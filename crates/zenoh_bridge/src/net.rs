@@ -5,7 +5,7 @@
 
 use crate::keys::Keys;
 use crate::messages::Cmd;
-use crate::service::{Answer, Config, Format, Service, save_snapshots};
+use crate::service::{Admission, Answer, Config, Format, Service, save_snapshots};
 use std::collections::HashMap;
 use std::path::PathBuf;
 use std::sync::atomic::{AtomicBool, Ordering};
@@ -30,6 +30,9 @@ pub struct Options {
     pub connect: Vec<String>,
     /// Seconds between saves of every robot's state (0: only on exit).
     pub save_every: f64,
+    /// Seconds the saves on the way out may take at most (the most
+    /// recently changed states first; the rest keep their last save).
+    pub save_budget: f64,
 }
 
 impl Default for Options {
@@ -40,6 +43,7 @@ impl Default for Options {
             listen: Vec::new(),
             connect: Vec::new(),
             save_every: 10.0,
+            save_budget: 5.0,
         }
     }
 }
@@ -80,6 +84,7 @@ pub fn zenoh_config(o: &Options) -> Result<zenoh::Config, String> {
 /// A running service; `stop` (or dropping it) saves every state and ends it.
 pub struct Running {
     stop: Arc<AtomicBool>,
+    save_budget: Duration,
     threads: Vec<JoinHandle<()>>,
     /// The service's state, shared with the workers.
     pub service: Arc<Mutex<Service>>,
@@ -106,7 +111,6 @@ pub fn encoding(f: Format) -> Encoding {
 /// routing tables, whose routes zenoh caches; without them each sample's key
 /// is matched against every resource, a cost that grows with the fleet.
 struct RobotKeys {
-    _alive: zenoh::liveliness::LivelinessToken,
     _sense: KeyExpr<'static>,
     cmd: zenoh::pubsub::Publisher<'static>,
     status: zenoh::pubsub::Publisher<'static>,
@@ -117,7 +121,6 @@ impl RobotKeys {
         let cmd = s.declare_keyexpr(k.key(robot, "cmd")).wait()?;
         let status = s.declare_keyexpr(k.key(robot, "status")).wait()?;
         Ok(Self {
-            _alive: s.liveliness().declare_token(k.key(robot, "alive")).wait()?,
             _sense: s.declare_keyexpr(k.key(robot, "sense")).wait()?,
             cmd: s
                 .declare_publisher(cmd)
@@ -133,13 +136,26 @@ impl RobotKeys {
     }
 }
 
-/// One sense sample: the service's answer goes out on the robot's `cmd` (or
-/// `error`) key, in the format the robot spoke.
+/// A frame for the maker thread: a new robot's, or one behind it.
+struct Queued {
+    robot: String,
+    bytes: Vec<u8>,
+    format: Format,
+    now: f64,
+}
+
+/// The robots whose keys are declared (see [`RobotKeys`]).
+type Links = Mutex<HashMap<String, Arc<RobotKeys>>>;
+
+/// One sense sample: a live robot's is answered here, in zenoh's receive
+/// task; a new robot's is queued for the maker thread, so that the making of
+/// thousands of new robots never delays a refusal or a live robot.
 fn on_sense(
     s: &zenoh::Session,
     k: &Keys,
     svc: &Mutex<Service>,
-    links: &Mutex<HashMap<String, Arc<RobotKeys>>>,
+    links: &Links,
+    maker: &std::sync::mpsc::Sender<Queued>,
     sample: &zenoh::sample::Sample,
     now: f64,
 ) {
@@ -153,34 +169,54 @@ fn on_sense(
     } else {
         Format::Json
     };
-    let Ok((answer, known)) = svc.lock().map(|mut g| {
-        let a = g.on_sense_as(robot, &bytes, format, now);
-        (a, g.robots.contains_key(robot))
-    }) else {
+    // Admission first (a new robot's frame goes to the maker unparsed, so a
+    // flood of new ids costs the receive task little), then a live robot's
+    // frame is parsed outside the lock, which is held for the step alone.
+    let Ok(route) = svc.lock().map(|mut g| g.admit(robot)) else {
         return;
     };
-    // The robot's declared keys, taken out of the map so that no lock is held
-    // while the command is sent (a put with congestion control Block can wait
-    // for the link's queue, and the other receive thread must not wait too).
-    let declared = {
-        let Ok(mut links) = links.lock() else { return };
-        if known && !links.contains_key(robot) {
-            match RobotKeys::declare(s, k, robot) {
-                Ok(r) => {
-                    links.insert(robot.to_string(), Arc::new(r));
-                }
-                Err(e) => eprintln!("operant-zenoh: declaring {robot}'s keys: {e}"),
+    match route {
+        Admission::Live => {
+            let parsed = crate::service::parse(&bytes, format);
+            if let Ok(answer) = svc
+                .lock()
+                .map(|mut g| g.on_parsed(robot, parsed, format, now))
+            {
+                answer_robot(s, k, links, robot, answer, format);
             }
         }
-        links.get(robot).cloned()
-    };
+        Admission::Refused(served) => {
+            let e = crate::service::refusal(robot, served, &crate::service::parse(&bytes, format));
+            put_as(s, &k.key(robot, "error"), &e, format);
+        }
+        Admission::Queue => {
+            let _ = maker.send(Queued {
+                robot: robot.to_string(),
+                bytes: bytes.into_owned(),
+                format,
+                now,
+            });
+        }
+    }
+}
+
+/// Publish a frame's answer: on the robot's declared `cmd` publisher if it
+/// has one (taken out of the map, so that no lock is held while a put with
+/// congestion control Block waits for the link's queue), else a plain put.
+fn answer_robot(
+    s: &zenoh::Session,
+    k: &Keys,
+    links: &Links,
+    robot: &str,
+    answer: Answer,
+    format: Format,
+) {
     match answer {
         Answer::Cmd(c) => {
-            if let Ok(bytes) = format.encode(&c) {
-                match declared {
-                    Some(r) => drop(r.cmd.put(bytes).encoding(encoding(format)).wait()),
-                    None => put_as(s, &k.key(robot, "cmd"), &c, format),
-                }
+            let declared = links.lock().ok().and_then(|l| l.get(robot).cloned());
+            match (declared, format.encode(&c)) {
+                (Some(r), Ok(bytes)) => drop(r.cmd.put(bytes).encoding(encoding(format)).wait()),
+                _ => put_as(s, &k.key(robot, "cmd"), &c, format),
             }
         }
         Answer::Error(e) => put_as(s, &k.key(robot, "error"), &e, format),
@@ -236,9 +272,54 @@ pub fn serve(o: &Options, config: Config) -> Result<Running, String> {
         .wait()
         .map_err(|e| e.to_string())?;
 
-    // Frames in, commands out: handled in zenoh's receive task (a callback),
-    // so a frame costs no hand-over to another thread and no wake-up.
-    let links: Arc<Mutex<HashMap<String, Arc<RobotKeys>>>> = Arc::default();
+    // Frames in, commands out: a live robot's in zenoh's receive task (a
+    // callback), so a frame costs no hand-over to another thread and no
+    // wake-up; a new robot's in the maker thread.
+    let links: Arc<Links> = Arc::default();
+    // Each robot's liveliness token (`<prefix>/<robot>/alive`).
+    let alive: Arc<Mutex<HashMap<String, zenoh::liveliness::LivelinessToken>>> = Arc::default();
+    let (maker, made) = std::sync::mpsc::channel::<Queued>();
+    {
+        let (s, k, svc, stop, links) = (
+            session.clone(),
+            keys.clone(),
+            service.clone(),
+            stop.clone(),
+            links.clone(),
+        );
+        threads.push(std::thread::spawn(move || {
+            while !stop.load(Ordering::Relaxed) {
+                let Ok(q) = made.recv_timeout(Duration::from_millis(50)) else {
+                    continue;
+                };
+                // The controller (perhaps a state file) is made outside the
+                // lock; only taking it in and the frame's step hold it.
+                let Ok(m) = svc
+                    .lock()
+                    .map(|mut g| (!g.robots.contains_key(&q.robot)).then(|| g.maker(&q.robot)))
+                else {
+                    continue;
+                };
+                let parsed = crate::service::parse(&q.bytes, q.format);
+                let made = m.map(|m| {
+                    let decl = parsed.as_ref().ok().and_then(|f| f.layout.clone());
+                    let r = m.make(decl.as_ref());
+                    (m, r)
+                });
+                let Ok(answer) = svc.lock().map(|mut g| {
+                    if let Some((m, r)) = made {
+                        g.adopt(&q.robot, m, r);
+                    }
+                    let a = g.on_parsed(&q.robot, parsed, q.format, q.now);
+                    g.made(&q.robot);
+                    a
+                }) else {
+                    continue;
+                };
+                answer_robot(&s, &k, &links, &q.robot, answer, q.format);
+            }
+        }));
+    }
     let sense_subscriber = {
         let (s, k, svc, stop, links) = (
             session.clone(),
@@ -251,7 +332,8 @@ pub fn serve(o: &Options, config: Config) -> Result<Running, String> {
             .declare_subscriber(keys.all("sense"))
             .callback(move |sample| {
                 if !stop.load(Ordering::Relaxed) {
-                    on_sense(&s, &k, &svc, &links, &sample, t0.elapsed().as_secs_f64());
+                    let now = t0.elapsed().as_secs_f64();
+                    on_sense(&s, &k, &svc, &links, &maker, &sample, now);
                 }
             })
             .wait()
@@ -326,13 +408,14 @@ pub fn serve(o: &Options, config: Config) -> Result<Running, String> {
 
     // Watchdog, status and saves.
     {
-        let (s, k, svc, stop, every, links) = (
+        let (s, k, svc, stop, every, links, alive) = (
             session.clone(),
             keys.clone(),
             service.clone(),
             stop.clone(),
             o.save_every,
             links.clone(),
+            alive.clone(),
         );
         threads.push(std::thread::spawn(move || {
             // Each robot's status goes out once a second, spread over the
@@ -349,8 +432,14 @@ pub fn serve(o: &Options, config: Config) -> Result<Running, String> {
                 // Under the lock only copies are made; the puts and the
                 // files follow after it is released.
                 let save_due = every > 0.0 && now - last_save >= every;
-                let (stops, statuses, snapshots) = {
+                let (stops, statuses, snapshots, forgotten) = {
                     let Ok(mut g) = svc.lock() else { continue };
+                    // Once a second: robots silent past --forget-after go.
+                    let forgotten = if tick == 0 {
+                        g.forget(now)
+                    } else {
+                        Default::default()
+                    };
                     let stops: Vec<_> = g
                         .watchdog(now)
                         .into_iter()
@@ -370,8 +459,87 @@ pub fn serve(o: &Options, config: Config) -> Result<Running, String> {
                         stops,
                         statuses,
                         if save_due { g.snapshots() } else { Vec::new() },
+                        forgotten,
                     )
                 };
+                // Ten times a second, outside the frame path and for at most
+                // 20 ms: a robot's liveliness token once it has a frame, its
+                // key expressions and publishers once it has settled in (10
+                // frames).
+                if tick.is_multiple_of(5) {
+                    let spent = Instant::now();
+                    let budget = Duration::from_millis(20);
+                    let (new, settled): (Vec<String>, Vec<String>) =
+                        match (svc.lock(), alive.lock(), links.lock()) {
+                            (Ok(g), Ok(a), Ok(l)) => (
+                                {
+                                    // Robots joining one by one are announced
+                                    // at once; a burst of new ids (more than
+                                    // 64 waiting) only as each settles in:
+                                    // declaring thousands of tokens while
+                                    // their frames still arrive stalls zenoh.
+                                    let fresh: Vec<String> = g
+                                        .settled(1)
+                                        .filter(|id| !a.contains_key(*id))
+                                        .take(65)
+                                        .cloned()
+                                        .collect();
+                                    if fresh.len() <= 64 {
+                                        fresh
+                                    } else {
+                                        g.settled(10)
+                                            .filter(|id| !a.contains_key(*id))
+                                            .take(200)
+                                            .cloned()
+                                            .collect()
+                                    }
+                                },
+                                g.settled(10)
+                                    .filter(|id| !l.contains_key(*id))
+                                    .take(200)
+                                    .cloned()
+                                    .collect(),
+                            ),
+                            _ => Default::default(),
+                        };
+                    for id in new {
+                        if spent.elapsed() > budget {
+                            break;
+                        }
+                        match s.liveliness().declare_token(k.key(&id, "alive")).wait() {
+                            Ok(t) => drop(alive.lock().map(|mut a| a.insert(id, t))),
+                            Err(e) => eprintln!("operant-zenoh: {id}'s liveliness token: {e}"),
+                        }
+                    }
+                    for id in settled {
+                        if spent.elapsed() > budget {
+                            break;
+                        }
+                        match RobotKeys::declare(&s, &k, &id) {
+                            Ok(r) => drop(links.lock().map(|mut l| l.insert(id, Arc::new(r)))),
+                            Err(e) => eprintln!("operant-zenoh: declaring {id}'s keys: {e}"),
+                        }
+                    }
+                }
+                let (gone, pending) = forgotten;
+                if !gone.is_empty()
+                    && let (Ok(mut l), Ok(mut a)) = (links.lock(), alive.lock())
+                {
+                    // Their tokens, key expressions and publishers go too.
+                    for id in &gone {
+                        l.remove(id);
+                        a.remove(id);
+                    }
+                }
+                if !pending.is_empty() {
+                    let (done, r) = save_snapshots(&pending, Duration::from_secs(1));
+                    if let Err(e) = r {
+                        eprintln!("operant-zenoh: saving forgotten states: {e}");
+                    }
+                    if let Ok(mut g) = svc.lock() {
+                        g.written(&done);
+                    }
+                }
                 for (id, c, f) in stops {
                     put_as(&s, &k.key(&id, "cmd"), &c, f);
                 }
@@ -384,8 +552,12 @@ pub fn serve(o: &Options, config: Config) -> Result<Running, String> {
                 }
                 if save_due {
                     last_save = now;
-                    if let Err(e) = save_snapshots(&snapshots) {
+                    let (done, r) = save_snapshots(&snapshots, Duration::from_secs(1));
+                    if let Err(e) = r {
                         eprintln!("operant-zenoh: saving states: {e}");
+                    }
+                    if let Ok(mut g) = svc.lock() {
+                        g.written(&done);
                     }
                 }
             }
@@ -393,6 +565,7 @@ pub fn serve(o: &Options, config: Config) -> Result<Running, String> {
     }
     Ok(Running {
         stop,
+        save_budget: Duration::from_secs_f64(o.save_budget.clamp(0.0, 3600.0)),
         threads,
         service,
         session,
@@ -412,7 +585,17 @@ impl Running {
         for t in self.threads.drain(..) {
             let _ = t.join();
         }
-        let n = self.service.lock().map_err(|_| "poisoned")?.save_all()?;
+        let (n, left) = self
+            .service
+            .lock()
+            .map_err(|_| "poisoned")?
+            .save_all(self.save_budget)?;
+        if left > 0 {
+            eprintln!(
+                "operant-zenoh: {left} states not saved within the {:.1} s save budget (they keep their last save)",
+                self.save_budget.as_secs_f64()
+            );
+        }
         let _ = self.session.close().wait();
         Ok(n)
     }

@@ -4,7 +4,7 @@
 
 use crate::messages::{Cmd, ErrorMsg, LayoutDecl, Sense, Status, TrainRequest, Training};
 use operant_core::{Controller, Params, SensorLayout, Trainer, Wheels};
-use std::collections::BTreeMap;
+use std::collections::{BTreeMap, HashMap};
 use std::path::PathBuf;
 
 /// How the service runs.
@@ -18,9 +18,13 @@ pub struct Config {
     pub watchdog: f64,
     /// Where learned states live (`<dir>/<robot>.json`), if anywhere.
     pub state_dir: Option<PathBuf>,
-    /// At most this many robots: a frame from one more is refused with an
-    /// error (bounding what stray or hostile keys can make the service hold).
+    /// At most this many live robots: a frame from one more is refused with
+    /// an error (bounding what stray or hostile keys can make the service hold).
     pub max_robots: usize,
+    /// A robot silent for longer than this (s) is forgotten: its state kept
+    /// as a snapshot (and saved, with a state directory) and its controller
+    /// dropped, restored on its next frame. Infinite: never.
+    pub forget_after: f64,
 }
 
 impl Default for Config {
@@ -31,6 +35,7 @@ impl Default for Config {
             watchdog: 0.5,
             state_dir: None,
             max_robots: 10_000,
+            forget_after: 60.0,
         }
     }
 }
@@ -60,6 +65,10 @@ pub struct Robot {
     collisions: u64,
     last_seq: u64,
     last_frame: f64,
+    /// When anything (a frame, parsed or not) last came for it.
+    seen: f64,
+    /// `frames` at the last save (equal: nothing new to save).
+    saved_frames: u64,
     stale: bool,
     format: Format,
     /// Section 5's protocol, while the service trains this robot, and the
@@ -151,8 +160,92 @@ pub enum Answer {
 pub struct Service {
     /// Its configuration.
     pub config: Config,
-    /// Robots by id.
+    /// Live robots by id.
     pub robots: BTreeMap<String, Robot>,
+    /// Forgotten robots' states not yet on disk (all of them without a state
+    /// directory): restored before any file on the robot's next frame.
+    dormant: HashMap<String, operant_core::Snapshot>,
+    /// New robots admitted but not made yet, with their frames queued for
+    /// the maker (they count toward `max_robots`).
+    reserved: HashMap<String, usize>,
+}
+
+/// What making a robot needs ([`Service::maker`]).
+pub struct Maker {
+    saved: Option<operant_core::Snapshot>,
+    file: Option<PathBuf>,
+    params: Params,
+    default_layout: Option<(SensorLayout, Wheels)>,
+}
+
+impl Maker {
+    /// The robot: from its saved state (memory, then its file), else a new
+    /// controller with the frame's declared layout or the default one.
+    pub fn make(&self, decl: Option<&LayoutDecl>) -> Result<Robot, String> {
+        let saved = match (&self.saved, &self.file) {
+            (Some(s), _) => Some(s.clone()),
+            (None, Some(f)) if f.exists() => Some(load(f)?),
+            _ => None,
+        };
+        let params = || self.params.clone();
+        let ctl = match (saved, decl) {
+            (Some(s), _) => Controller::from_snapshot(s).map_err(|e| e.to_string())?,
+            (None, Some(LayoutDecl::Preset(name))) => {
+                let (l, w) = preset(name).ok_or_else(|| {
+                    format!("unknown layout preset {name:?} (khepera, khepera6, pioneer)")
+                })?;
+                Controller::new(params(), l, w).map_err(|e| e.to_string())?
+            }
+            (None, Some(LayoutDecl::Full { layout, wheels })) => {
+                Controller::new(params(), layout.clone(), *wheels).map_err(|e| e.to_string())?
+            }
+            (None, None) => {
+                let (l, w) = self.default_layout.clone().ok_or(
+                    "no layout configured: declare one in the first frame (\"layout\": \"khepera\")",
+                )?;
+                Controller::new(params(), l, w).map_err(|e| e.to_string())?
+            }
+        };
+        Ok(Robot {
+            ctl,
+            frames: 0,
+            malformed: 0,
+            collisions: 0,
+            last_seq: 0,
+            last_frame: f64::NAN,
+            seen: f64::NAN,
+            saved_frames: 0,
+            stale: false,
+            format: Format::Json,
+            trainer: None,
+        })
+    }
+}
+
+/// How a frame is to be handled (see [`Service::admit`]).
+#[derive(Debug, Clone, PartialEq)]
+pub enum Admission {
+    /// A live robot: handle it now.
+    Live,
+    /// A new robot, or one still being made: queue the frame for the maker,
+    /// which calls `on_sense_as` and then [`Service::made`].
+    Queue,
+    /// Refused: the service is full with this many robots ([`refusal`]
+    /// makes the error, outside the lock).
+    Refused(usize),
+}
+
+/// A state to write.
+#[derive(Debug, Clone)]
+pub struct Pending {
+    /// The robot.
+    pub robot: String,
+    /// Its file.
+    pub file: PathBuf,
+    /// Its state.
+    pub snap: operant_core::Snapshot,
+    /// Its frame count then (the state is current while the count is).
+    pub frames: u64,
 }
 
 impl Service {
@@ -161,6 +254,109 @@ impl Service {
         Self {
             config,
             robots: BTreeMap::new(),
+            dormant: HashMap::new(),
+            reserved: HashMap::new(),
+        }
+    }
+
+    /// Decide at once what becomes of a frame from `robot`, so that a
+    /// refusal never waits behind the making of other new robots (a
+    /// controller, perhaps a state file to read): live robots are handled
+    /// where they arrive, new ones (and frames behind them) are queued for
+    /// a maker, and one more than `max_robots` is refused.
+    pub fn admit(&mut self, robot: &str) -> Admission {
+        if let Some(n) = self.reserved.get_mut(robot) {
+            *n += 1;
+            return Admission::Queue;
+        }
+        if self.robots.contains_key(robot) {
+            return Admission::Live;
+        }
+        let served = self.robots.len() + self.reserved.len();
+        if served >= self.config.max_robots {
+            return Admission::Refused(served);
+        }
+        self.reserved.insert(robot.to_string(), 1);
+        Admission::Queue
+    }
+
+    /// A queued frame of `robot` was handled (`on_sense_as`).
+    pub fn made(&mut self, robot: &str) {
+        if let Some(n) = self.reserved.get_mut(robot) {
+            *n -= 1;
+            if *n == 0 {
+                self.reserved.remove(robot);
+            }
+        }
+    }
+
+    /// Live robots with at least `frames` frames handled: the ones worth
+    /// declaring keys for.
+    pub fn settled(&self, frames: u64) -> impl Iterator<Item = &String> {
+        self.robots
+            .iter()
+            .filter(move |(_, r)| r.frames >= frames)
+            .map(|(id, _)| id)
+    }
+
+    /// Forgotten robots whose state is held in memory.
+    pub fn dormant(&self) -> usize {
+        self.dormant.len()
+    }
+
+    /// Forget robots silent for longer than `forget_after`: their ids, and
+    /// the states to write (with a state directory). Every forgotten state
+    /// that learned anything stays in memory until [`Service::written`]
+    /// says its file is on disk, so a robot back before that loses nothing;
+    /// one that never stepped is dropped.
+    pub fn forget(&mut self, now: f64) -> (Vec<String>, Vec<Pending>) {
+        let t = self.config.forget_after;
+        if t.is_nan() || t == f64::INFINITY {
+            return (Vec::new(), Vec::new());
+        }
+        let ids: Vec<String> = self
+            .robots
+            .iter()
+            .filter(|(_, r)| now - r.seen > t)
+            .map(|(id, _)| id.clone())
+            .collect();
+        let mut pending = Vec::new();
+        for id in &ids {
+            let Some(r) = self.robots.remove(id) else {
+                continue;
+            };
+            if r.frames == 0 {
+                continue;
+            }
+            let file = self.state_file(id);
+            if file.is_some() && r.frames == r.saved_frames {
+                continue; // its file is current
+            }
+            let snap = r.ctl.snapshot();
+            if let Some(file) = file {
+                pending.push(Pending {
+                    robot: id.clone(),
+                    file,
+                    snap: snap.clone(),
+                    frames: r.frames,
+                });
+            }
+            self.dormant.insert(id.clone(), snap);
+        }
+        (ids, pending)
+    }
+
+    /// These states are on disk: a live robot's is current until its next
+    /// frame, a forgotten robot's memory copy goes (unless the robot came
+    /// back and took it already).
+    pub fn written(&mut self, done: &[Pending]) {
+        for p in done {
+            match self.robots.get_mut(&p.robot) {
+                Some(r) => r.saved_frames = r.saved_frames.max(p.frames),
+                None => {
+                    self.dormant.remove(&p.robot);
+                }
+            }
         }
     }
 
@@ -171,41 +367,32 @@ impl Service {
             .map(|d| d.join(format!("{robot}.json")))
     }
 
-    fn make_robot(&self, id: &str, decl: Option<&LayoutDecl>) -> Result<Robot, String> {
-        let saved = match self.state_file(id) {
-            Some(f) if f.exists() => Some(load(&f)?),
-            _ => None,
-        };
-        let ctl = match (saved, decl) {
-            (Some(s), _) => Controller::from_snapshot(s).map_err(|e| e.to_string())?,
-            (None, Some(LayoutDecl::Preset(name))) => {
-                let (l, w) = preset(name).ok_or_else(|| {
-                    format!("unknown layout preset {name:?} (khepera, khepera6, pioneer)")
-                })?;
-                Controller::new(self.config.params.clone(), l, w).map_err(|e| e.to_string())?
+    /// What making `id` needs, taken under the lock (cheap): its saved
+    /// state if forgotten, its file, the defaults. [`Maker::make`] then runs
+    /// without the lock, and [`Service::adopt`] takes the result.
+    pub fn maker(&mut self, id: &str) -> Maker {
+        Maker {
+            saved: self.dormant.remove(id),
+            file: self.state_file(id),
+            params: self.config.params.clone(),
+            default_layout: self.config.default_layout.clone(),
+        }
+    }
+
+    /// A robot made by `m`: live from now on (its next frame finds it); on
+    /// an error the saved state goes back (the frame's answer says why).
+    pub fn adopt(&mut self, id: &str, m: Maker, made: Result<Robot, String>) {
+        match made {
+            Ok(r) if !self.robots.contains_key(id) => {
+                self.robots.insert(id.to_string(), r);
             }
-            (None, Some(LayoutDecl::Full { layout, wheels })) => {
-                Controller::new(self.config.params.clone(), layout.clone(), *wheels)
-                    .map_err(|e| e.to_string())?
+            Ok(_) => {}
+            Err(_) => {
+                if let Some(s) = m.saved {
+                    self.dormant.insert(id.to_string(), s);
+                }
             }
-            (None, None) => {
-                let (l, w) = self.config.default_layout.clone().ok_or(
-                    "no layout configured: declare one in the first frame (\"layout\": \"khepera\")",
-                )?;
-                Controller::new(self.config.params.clone(), l, w).map_err(|e| e.to_string())?
-            }
-        };
-        Ok(Robot {
-            ctl,
-            frames: 0,
-            malformed: 0,
-            collisions: 0,
-            last_seq: 0,
-            last_frame: f64::NAN,
-            stale: false,
-            format: Format::Json,
-            trainer: None,
-        })
+        }
     }
 
     /// A JSON frame for `robot` at time `now` (s): a command, or an error saying why not.
@@ -215,35 +402,44 @@ impl Service {
 
     /// A frame in `format`.
     pub fn on_sense_as(&mut self, robot: &str, bytes: &[u8], format: Format, now: f64) -> Answer {
-        let parsed: Result<Sense, String> = format
-            .decode(bytes)
-            .map_err(|e| format!("not a sense frame: {e}"));
+        self.on_parsed(robot, parse(bytes, format), format, now)
+    }
+
+    /// A frame already parsed ([`parse`], which a caller holding the
+    /// service behind a lock does before taking it).
+    pub fn on_parsed(
+        &mut self,
+        robot: &str,
+        parsed: Result<Sense, String>,
+        format: Format,
+        now: f64,
+    ) -> Answer {
         if !self.robots.contains_key(robot) {
-            if self.robots.len() >= self.config.max_robots {
-                return Answer::Error(ErrorMsg {
-                    seq: parsed.ok().map(|s| s.seq),
-                    error: format!(
-                        "robot {robot:?} refused: this service already serves {} robots \
-                         (--max-robots)",
-                        self.robots.len()
-                    ),
-                });
+            let others = self.robots.len() + self.reserved.len()
+                - usize::from(self.reserved.contains_key(robot));
+            if others >= self.config.max_robots {
+                return Answer::Error(refusal(robot, others, &parsed));
             }
             let decl = parsed.as_ref().ok().and_then(|s| s.layout.clone());
-            match self.make_robot(robot, decl.as_ref()) {
-                Ok(r) => {
-                    self.robots.insert(robot.to_string(), r);
-                }
-                Err(e) => {
-                    return Answer::Error(ErrorMsg {
-                        seq: parsed.ok().map(|s| s.seq),
-                        error: e,
-                    });
-                }
+            let m = self.maker(robot);
+            let made = m.make(decl.as_ref());
+            let err = made.as_ref().err().cloned();
+            self.adopt(robot, m, made);
+            if let Some(e) = err {
+                return Answer::Error(ErrorMsg {
+                    seq: parsed.ok().map(|s| s.seq),
+                    error: e,
+                });
             }
         }
-        let r = self.robots.get_mut(robot).expect("inserted above");
+        let Some(r) = self.robots.get_mut(robot) else {
+            return Answer::Error(ErrorMsg {
+                seq: None,
+                error: format!("robot {robot:?} could not be made"),
+            });
+        };
         r.format = format;
+        r.seen = now;
         let s = match parsed {
             Ok(s) => s,
             Err(e) => {
@@ -388,28 +584,87 @@ impl Service {
         Ok(format!("{op}: ok"))
     }
 
-    /// Save every robot's state (when a state directory is set).
-    pub fn save_all(&self) -> Result<usize, String> {
-        save_snapshots(&self.snapshots())
+    /// Save every changed robot's state (with a state directory), the most
+    /// recently changed first, within `budget`: (written, left unwritten).
+    pub fn save_all(&mut self, budget: std::time::Duration) -> Result<(usize, usize), String> {
+        let p = self.snapshots();
+        let (done, r) = save_snapshots(&p, budget);
+        self.written(&done);
+        r.map(|()| (done.len(), p.len() - done.len()))
     }
 
-    /// Every robot's state file and state, copied: a caller holding the
-    /// service behind a lock writes them after releasing it, so the files'
-    /// fsyncs never hold up the frames.
-    pub fn snapshots(&self) -> Vec<(PathBuf, operant_core::Snapshot)> {
-        self.robots
+    /// The states that changed since their last save, live robots' by their
+    /// last frame (newest first) and then forgotten ones', copied: a caller
+    /// holding the service behind a lock writes them after releasing it, so
+    /// the files' fsyncs never hold up the frames.
+    pub fn snapshots(&self) -> Vec<Pending> {
+        let mut live: Vec<(&String, &Robot)> = self
+            .robots
             .iter()
-            .filter_map(|(id, r)| Some((self.state_file(id)?, r.ctl.snapshot())))
-            .collect()
+            .filter(|(_, r)| r.frames != r.saved_frames)
+            .collect();
+        live.sort_by(|a, b| b.1.last_frame.total_cmp(&a.1.last_frame));
+        let mut out: Vec<Pending> = live
+            .into_iter()
+            .filter_map(|(id, r)| {
+                Some(Pending {
+                    robot: id.clone(),
+                    file: self.state_file(id)?,
+                    snap: r.ctl.snapshot(),
+                    frames: r.frames,
+                })
+            })
+            .collect();
+        out.extend(self.dormant.iter().filter_map(|(id, snap)| {
+            Some(Pending {
+                robot: id.clone(),
+                file: self.state_file(id)?,
+                snap: snap.clone(),
+                frames: 0,
+            })
+        }));
+        out
     }
 }
 
-/// Write `snapshots` (from `Service::snapshots`), each atomically.
-pub fn save_snapshots(snapshots: &[(PathBuf, operant_core::Snapshot)]) -> Result<usize, String> {
-    for (f, snap) in snapshots {
-        save(f, snap)?;
+/// A sense frame from bytes in `format`, or why not.
+pub fn parse(bytes: &[u8], format: Format) -> Result<Sense, String> {
+    format
+        .decode(bytes)
+        .map_err(|e| format!("not a sense frame: {e}"))
+}
+
+/// The error a robot refused for want of room gets: `served` robots, and
+/// the frame's `seq` when it parsed.
+pub fn refusal(robot: &str, served: usize, parsed: &Result<Sense, String>) -> ErrorMsg {
+    ErrorMsg {
+        seq: parsed.as_ref().ok().map(|s| s.seq),
+        error: format!(
+            "robot {robot:?} refused: this service already serves {served} robots (--max-robots)"
+        ),
     }
-    Ok(snapshots.len())
+}
+
+/// Write `pending` (from `Service::snapshots` or `forget`) in order, each
+/// atomically, until `budget` has passed: what was written, and the first
+/// error (the rest are still tried).
+pub fn save_snapshots(
+    pending: &[Pending],
+    budget: std::time::Duration,
+) -> (Vec<Pending>, Result<(), String>) {
+    let start = std::time::Instant::now();
+    let (mut done, mut err) = (Vec::new(), Ok(()));
+    for p in pending {
+        if start.elapsed() >= budget {
+            break;
+        }
+        match save(&p.file, &p.snap) {
+            Ok(()) => done.push(p.clone()),
+            Err(e) if err.is_ok() => err = Err(format!("{}: {e}", p.file.display())),
+            Err(_) => {}
+        }
+    }
+    (done, err)
 }
 
 pub use operant_store::{load, save};

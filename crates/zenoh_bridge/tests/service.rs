@@ -338,3 +338,109 @@ fn a_robot_that_goes_silent_mid_manoeuvre_gets_the_watchdogs_stop() {
     assert_eq!((stop.seq, stop.wheel_left, stop.wheel_right), (3, 0.0, 0.0));
     assert!(s.status("m1", 1.0).unwrap().stale);
 }
+
+/// A fresh directory under the system's temporary one.
+fn tmp(name: &str) -> std::path::PathBuf {
+    let d = std::env::temp_dir().join(format!("operant-zenoh-{name}-{}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&d);
+    std::fs::create_dir_all(&d).unwrap();
+    d
+}
+
+/// A robot that learns from 40 frames (every fourth a collision) from `t`.
+fn teach(s: &mut Service, id: &str, t: f64) -> operant_core::State {
+    for k in 0..40 {
+        s.on_sense(id, &frame(1 + k, k % 4 == 3), t + 0.01 * k as f64);
+    }
+    s.robots[id].ctl.state().clone()
+}
+
+#[test]
+fn a_silent_robot_is_forgotten_and_restored_on_its_next_frame_without_a_state_dir() {
+    let mut s = Service::new(Config {
+        forget_after: 5.0,
+        max_robots: 1,
+        ..Config::default()
+    });
+    let learned = teach(&mut s, "a", 0.0);
+    assert!(s.forget(4.0).0.is_empty(), "not silent long enough");
+    let (gone, pending) = s.forget(6.0);
+    assert_eq!((gone, pending.len()), (vec!["a".to_string()], 0));
+    assert!(s.robots.is_empty() && s.dormant() == 1, "kept in memory");
+    // The slot is free: another robot is served, and refused once it is full.
+    assert!(matches!(
+        s.on_sense("b", &frame(1, false), 6.0),
+        Answer::Cmd(_)
+    ));
+    assert!(error_of(s.on_sense("a", &frame(41, false), 6.1)).contains("refused"));
+    s.forget(20.0);
+    assert!(matches!(
+        s.on_sense("a", &frame(41, false), 20.0),
+        Answer::Cmd(_)
+    ));
+    assert_eq!(
+        s.robots["a"].ctl.state().zm_fear,
+        learned.zm_fear,
+        "restored"
+    );
+    assert_eq!(s.dormant(), 1, "b's state waits in memory now");
+}
+
+#[test]
+fn forgotten_states_go_to_disk_and_a_robot_back_early_loses_nothing() {
+    let dir = tmp("forget");
+    let mut s = Service::new(Config {
+        forget_after: 5.0,
+        state_dir: Some(dir.clone()),
+        ..Config::default()
+    });
+    let a = teach(&mut s, "a", 0.0);
+    let b = teach(&mut s, "b", 0.0);
+    // A robot that never got a frame through: forgotten with nothing kept.
+    error_of(s.on_sense("junk", b"{not json", 0.0));
+    let (gone, pending) = s.forget(10.0);
+    assert_eq!(gone.len(), 3);
+    assert_eq!(pending.len(), 2, "only the robots that learned");
+    assert_eq!(s.dormant(), 2, "in memory until written");
+    // b comes back before its file is written: its memory copy restores it.
+    s.on_sense("b", &frame(41, false), 10.1);
+    assert_eq!(s.robots["b"].ctl.state().zm_fear, b.zm_fear);
+    let (done, r) =
+        operant_zenoh::service::save_snapshots(&pending, std::time::Duration::from_secs(5));
+    r.unwrap();
+    s.written(&done);
+    assert_eq!(s.dormant(), 0);
+    assert!(dir.join("a.json").exists() && !dir.join("junk.json").exists());
+    s.on_sense("a", &frame(41, false), 11.0);
+    assert_eq!(
+        s.robots["a"].ctl.state().zm_fear,
+        a.zm_fear,
+        "from its file"
+    );
+    let _ = std::fs::remove_dir_all(&dir);
+}
+
+#[test]
+fn saves_write_changed_states_newest_first_within_the_budget() {
+    let dir = tmp("budget");
+    let mut s = Service::new(Config {
+        state_dir: Some(dir.clone()),
+        ..Config::default()
+    });
+    teach(&mut s, "old", 0.0);
+    teach(&mut s, "new", 5.0);
+    let p = s.snapshots();
+    let order: Vec<&str> = p.iter().map(|p| p.robot.as_str()).collect();
+    assert_eq!(order, ["new", "old"], "the most recently changed first");
+    assert_eq!(s.save_all(std::time::Duration::from_secs(5)), Ok((2, 0)));
+    assert_eq!(
+        s.save_all(std::time::Duration::from_secs(5)),
+        Ok((0, 0)),
+        "nothing changed"
+    );
+    s.on_sense("old", &frame(99, false), 9.0);
+    assert_eq!(s.snapshots().len(), 1);
+    // A budget already spent writes nothing and says what is left.
+    assert_eq!(s.save_all(std::time::Duration::ZERO), Ok((0, 1)));
+    let _ = std::fs::remove_dir_all(&dir);
+}
