@@ -55,6 +55,20 @@ impl Mapping {
         })
     }
 
+    /// The key a subscription to `topic` listens on: rmw_zenoh's with any
+    /// type hash (a robot of another distribution is still heard), or the
+    /// bridge's.
+    pub fn subscription_key(&self, topic: &str, ty: &str) -> Result<String, String> {
+        match self {
+            Self::RmwZenoh { domain, .. } => Ok(format!(
+                "{domain}/{}/{}/*",
+                check_topic(topic)?,
+                dds_type(ty)?
+            )),
+            Self::Bridge { .. } => self.topic_key(topic, ty),
+        }
+    }
+
     /// Whether samples carry (and need) rmw_zenoh's attachment.
     pub fn attachments(&self) -> bool {
         matches!(self, Self::RmwZenoh { .. })

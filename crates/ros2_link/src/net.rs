@@ -123,11 +123,6 @@ impl Ros2Publisher {
         b.wait()
             .map_err(|e| format!("{}: {e}", self.publisher.key_expr()))
     }
-
-    /// The GID its samples carry.
-    pub fn gid(&self) -> [u8; 16] {
-        self.gid
-    }
 }
 
 impl Ros2Node {
@@ -238,14 +233,7 @@ impl Ros2Node {
         tx: Sender<Incoming>,
         bad: Arc<AtomicU64>,
     ) -> Result<Subscriber<()>, String> {
-        let key = match &self.mapping {
-            Mapping::RmwZenoh { domain, .. } => format!(
-                "{domain}/{}/{}/*",
-                keys::check_topic(topic)?,
-                keys::dds_type(ty)?
-            ),
-            Mapping::Bridge { .. } => self.mapping.topic_key(topic, ty)?,
-        };
+        let key = self.mapping.subscription_key(topic, ty)?;
         self.endpoint(Kind::Subscription, topic, ty, qos)?;
         self.session
             .declare_subscriber(key.clone())
@@ -351,11 +339,6 @@ impl ZenohWire {
             bytes_in: 0,
             closed: false,
         })
-    }
-
-    /// The `cmd_vel` publisher's GID.
-    pub fn gid(&self) -> [u8; 16] {
-        self.cmd.gid()
     }
 }
 

@@ -189,11 +189,6 @@ impl<W: Wire> Ros2Robot<W> {
         self.wire.publish_cmd(&Twist::default().encode())
     }
 
-    /// The wire (for its counters and the final close).
-    pub fn wire_mut(&mut self) -> &mut W {
-        &mut self.wire
-    }
-
     fn handle(&mut self, m: Incoming) {
         let Some((topic, ty)) = self.topics.get(m.topic) else {
             return;
