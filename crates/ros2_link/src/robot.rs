@@ -246,13 +246,19 @@ impl<W: Wire> Ros2Robot<W> {
         }
         let all_fresh = self.fresh[cs.clone()].iter().all(|&f| f);
         let all_heard = self.heard[cs].iter().all(Option::is_some);
-        all_fresh || (waited >= self.cfg.sensor_wait && all_heard)
+        // Odometry, when asked for, once before the first frame: `goal`
+        // cannot start without a pose (it is the last subscription).
+        let pose = self.cfg.odom.is_none() || self.pose.is_some();
+        pose && (all_fresh || (waited >= self.cfg.sensor_wait && all_heard))
     }
 
     fn loss(&self) -> Option<String> {
         let t = self.cfg.sensor_timeout;
+        // Odometry counts once it is awaited (never heard yet).
+        let odom = (self.cfg.odom.is_some() && self.pose.is_none()).then(|| self.topics.len() - 1);
         let silent: Vec<&str> = self
             .cs_topics()
+            .chain(odom)
             .filter(|&i| {
                 let since = self.heard[i].unwrap_or(self.started);
                 since.elapsed().as_secs_f64() >= t
@@ -512,6 +518,18 @@ mod tests {
             "{e}"
         );
         assert_eq!(robot.counters().garbage, 1);
+    }
+
+    #[test]
+    fn a_robot_with_odometry_asked_for_waits_for_its_first_pose() {
+        // Real time: a scan alone is not a frame while --odom has said nothing.
+        let mut q = Queue::default();
+        q.incoming.push_back(scan(2.0));
+        let mut c = cfg();
+        c.lockstep = false;
+        let mut robot = Ros2Robot::new(&mut q, c).unwrap();
+        let e = robot.read(&mut Reading::default()).unwrap_err().to_string();
+        assert!(e.contains("sensor loss: no /odom"), "{e}");
     }
 
     #[test]
