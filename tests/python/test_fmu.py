@@ -308,3 +308,55 @@ def test_debug_logging_follows_the_categories_and_errors_always_reach_the_logger
         s.fmu.setDebugLogging(True, ["noSuchCategory"])
     assert any("noSuchCategory" in m for _, _, m in log), log
     s.close()
+
+
+def _raw(slave, name, *argtypes):
+    """An FMU function called as a C importer would, without fmpy's argument
+    types (so a state can be passed where fmpy would insist on its address)."""
+    import ctypes
+
+    addr = ctypes.cast(getattr(slave.fmu.dll, name), ctypes.c_void_p).value
+    return ctypes.CFUNCTYPE(ctypes.c_int, *argtypes)(addr)
+
+
+@pytest.mark.parametrize("model", MODELS)
+def test_the_fmusim_state_pattern_frees_once_with_a_warning_and_restores(dist, model):
+    """fmusim 0.0.39's --final-fmu-state-file / --initial-fmu-state-file:
+    `fmi2FreeFMUstate(c, s)` with the state itself, not its address. Each
+    FMU frees it once with a logged warning, refuses a second free with a
+    logged error, and steps on from the restored bytes as it did from the
+    saved state; an out-of-range fmi2StatusKind is an error, not a crash."""
+    import ctypes
+
+    vp = ctypes.c_void_p
+    log = []
+    s = Slave(dist / f"{model}.fmu", name="fmusim", log=log, logging_on=True).init()
+    free = _raw(s, "fmi2FreeFMUstate", vp, vp)
+    status = _raw(s, "fmi2GetRealStatus", vp, ctypes.c_int, ctypes.POINTER(ctypes.c_double))
+    outputs = [v.name for v in s.md.modelVariables if v.causality == "output" and v.type == "Real"]
+    for _ in range(5):
+        s.step()
+    state = s.fmu.getFMUstate()
+    saved = s.fmu.serializeFMUstate(state)
+    after = []
+    for _ in range(5):
+        s.step()
+        after.append(s.get_reals(outputs))
+    assert free(s.fmu.component, state) == 1, "fmi2Warning"
+    assert any(st == 1 and "itself" in m for st, _, m in log), log
+    assert free(s.fmu.component, state) == 3, "a double free is fmi2Error"
+    assert any(st == 3 and "already freed" in m for st, _, m in log), log
+    t = ctypes.c_double(-1.0)
+    assert status(s.fmu.component, 7, ctypes.byref(t)) == 3
+    assert t.value == -1.0
+    assert any("fmi2StatusKind 7" in m for _, _, m in log), log
+    restored = s.fmu.deSerializeFMUstate(saved)
+    s.fmu.setFMUstate(restored)
+    assert free(s.fmu.component, restored) == 1
+    s.t -= 0.5
+    again = []
+    for _ in range(5):
+        s.step()
+        again.append(s.get_reals(outputs))
+    assert again == after, "restored from the bytes, the FMU continues as it did"
+    s.close()

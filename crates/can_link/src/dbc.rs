@@ -173,7 +173,7 @@ BO_ 1696 RANGES_A: 8 Rover
         let mut data = [0u8; 8];
         lin.encode(0.5, &mut data);
         ang.encode(-0.3, &mut data);
-        // PROTOCOLS.md: 0.5 m/s, -0.3 rad/s = 01 F4 FE D4 00 00 00 00.
+        // docs/protocols.md: 0.5 m/s, -0.3 rad/s = 01 F4 FE D4 00 00 00 00.
         assert_eq!(data, [0x01, 0xF4, 0xFE, 0xD4, 0, 0, 0, 0]);
         assert!((lin.decode(&data).unwrap() - 0.5).abs() < 1e-9);
         assert!((ang.decode(&data).unwrap() + 0.3).abs() < 1e-9);

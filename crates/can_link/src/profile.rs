@@ -1,4 +1,4 @@
-//! Rover profiles (PROTOCOLS.md section 4): what frames start, drive and
+//! Rover profiles (docs/protocols.md section 4): what frames start, drive and
 //! stop a rover, and which feedback frames mean a fault.
 //!
 //! - `agilex`: Scout, Scout Mini, Tracer, Hunter, protocol V2 (500 kbit/s,
@@ -456,7 +456,7 @@ mod tests {
 
     #[test]
     fn odrive_frames_match_the_protocol_vectors() {
-        // PROTOCOLS.md, node 3: closed loop `t067408000000`; 2.0 turns/s `t06D80000004000000000`.
+        // docs/protocols.md, node 3: closed loop `t067408000000`; 2.0 turns/s `t06D80000004000000000`.
         let mut o = Odrive::new((3, 4), 1.0 / (2.0 * std::f64::consts::PI), (1.0, 1.0));
         let start: Vec<_> = o.start().iter().map(line).collect();
         assert!(start.contains(&"t067408000000\r".to_string()), "{start:?}");

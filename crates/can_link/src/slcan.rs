@@ -50,6 +50,11 @@ pub fn encode(f: &CanFrame, out: &mut Vec<u8>) {
 
 /// Parse a frame line (terminator stripped).
 pub fn parse_frame(line: &str) -> Result<CanFrame, String> {
+    // Frames are ASCII; anything else (line noise decoded lossily) would
+    // also make the byte offsets below fall inside a character.
+    if !line.is_ascii() {
+        return Err(format!("{line:?}: not ASCII, not a frame"));
+    }
     let b = line.as_bytes();
     let (extended, rtr, idlen) = match b.first() {
         Some(b't') => (false, false, 3),
@@ -84,7 +89,10 @@ pub fn parse_frame(line: &str) -> Result<CanFrame, String> {
             ));
         }
         for k in 0..len {
-            data.push(hex(&body[2 * k..2 * k + 2])? as u8);
+            let byte = body
+                .get(2 * k..2 * k + 2)
+                .ok_or_else(|| format!("{line:?}: short data"))?;
+            data.push(hex(byte)? as u8);
         }
     }
     // A trailing 4-digit timestamp (adapters with Z1) is allowed and ignored.
@@ -162,6 +170,26 @@ impl Decoder {
 mod tests {
     use super::*;
 
+    #[test]
+    fn line_noise_that_is_not_ascii_is_an_error_not_a_panic() {
+        // Found by the slcan fuzz target: a byte 0xFA in the data field,
+        // decoded lossily to U+FFFD, put a slice inside a character.
+        let noise: &[u8] = &[
+            116, 54, 49, 49, 51, 49, 49, 50, 49, 250, 49, 0, 0, 0, 24, 51, 52, 50, 50, 51, 51, 0,
+            0, 52, 13,
+        ];
+        let line = String::from_utf8_lossy(&noise[..noise.len() - 1]);
+        assert!(parse_frame(&line).unwrap_err().contains("not ASCII"));
+        let mut d = Decoder::default();
+        let mut ev = vec![];
+        d.push(noise, &mut ev);
+        assert!(!ev.iter().any(|e| matches!(e, Event::Frame(_))), "{ev:?}");
+        assert_eq!(
+            parse_frame("t1232").unwrap_err(),
+            "\"t1232\": 2 data bytes announced, 0 present"
+        );
+    }
+
     fn line(f: &CanFrame) -> String {
         let mut v = vec![];
         encode(f, &mut v);
@@ -170,7 +198,7 @@ mod tests {
 
     #[test]
     fn the_protocol_vectors_encode_byte_for_byte() {
-        // PROTOCOLS.md section 4.
+        // docs/protocols.md section 4.
         assert_eq!(
             line(&CanFrame::new(0x111, &[0x01, 0xF4, 0xFE, 0xD4, 0, 0, 0, 0])),
             "t111801F4FED400000000\r"

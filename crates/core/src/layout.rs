@@ -71,7 +71,7 @@ pub struct Wheels {
 }
 
 impl SensorLayout {
-    /// Khepera II (PROTOCOLS.md section 1): 8 IR proximity CSs (0..1023, larger =
+    /// Khepera II (docs/protocols.md section 1): 8 IR proximity CSs (0..1023, larger =
     /// closer) and 8 ambient-light CSs (0..500, lower = brighter).
     pub fn khepera() -> Self {
         Self {

@@ -99,6 +99,10 @@ fn eq8_gaussian_value_and_whole_map() {
 }
 
 #[test]
+#[cfg_attr(
+    miri,
+    ignore = "Miri perturbs libm's exp on purpose, so libm is no reference there"
+)]
 fn eq8_kernel_agrees_with_libm_to_a_few_ulp_at_the_default_sigma() {
     // sigma = 20: the kernel's exponentials take the polynomial path.
     let mut gx = [0.0; 11];

@@ -4,19 +4,41 @@
 //! instance and its model.
 
 use crate::instance::{Instance, st};
+use crate::states::Kind;
 use crate::types::*;
 use crate::vars::Value;
-use std::ffi::{CStr, CString, c_char, c_int};
+use std::collections::BTreeSet;
+use std::ffi::{CStr, CString, c_char, c_int, c_void};
 use std::panic::{AssertUnwindSafe, catch_unwind};
 use std::path::PathBuf;
+use std::sync::Mutex;
+
+/// The instances this library made and has not freed. A component is
+/// followed only once found here, so NULL, a freed instance or a foreign
+/// pointer is refused with fmi2Error rather than dereferenced.
+static INSTANCES: Mutex<BTreeSet<usize>> = Mutex::new(BTreeSet::new());
+
+fn instances() -> std::sync::MutexGuard<'static, BTreeSet<usize>> {
+    INSTANCES.lock().unwrap_or_else(|e| e.into_inner())
+}
 
 /// Run `f` on the instance behind `c`, turning a panic into fmi2Fatal.
-fn with(c: Fmi2Component, call: &str, f: impl FnOnce(&mut Instance) -> Fmi2Status) -> Fmi2Status {
-    if c.is_null() {
+///
+/// # Safety
+/// `c` is any pointer; if it is an instance of this library, no other
+/// thread uses that instance during the call (FMI 2.0 section 2.1.5: calls
+/// on one instance are not concurrent). Anything not made by
+/// fmi2Instantiate, or already freed, is refused without being read.
+unsafe fn with(
+    c: Fmi2Component,
+    call: &str,
+    f: impl FnOnce(&mut Instance) -> Fmi2Status,
+) -> Fmi2Status {
+    if c.is_null() || !instances().contains(&(c as usize)) {
         return Fmi2Status::Error;
     }
-    // SAFETY: a non-null component is one that fmi2Instantiate returned and
-    // fmi2FreeInstance has not freed (the importer's side of the contract).
+    // SAFETY: a live instance of this library (the registry says so), used
+    // by this thread alone (the contract above).
     let inst = unsafe { &mut *(c as *mut Instance) };
     match catch_unwind(AssertUnwindSafe(|| {
         if inst.state == st::FATAL {
@@ -160,10 +182,10 @@ pub unsafe extern "C" fn fmi2Instantiate(
             say("fmi2Instantiate: instanceName is NULL or empty");
             return std::ptr::null_mut();
         }
-        if fmu_type != Fmi2Type::CoSimulation {
-            say(
-                "fmi2Instantiate: only Co-Simulation is supported (fmuType must be fmi2CoSimulation)",
-            );
+        if fmu_type != FMI2_CO_SIMULATION {
+            say(&format!(
+                "fmi2Instantiate: fmuType {fmu_type}: only Co-Simulation is supported (fmi2CoSimulation = {FMI2_CO_SIMULATION})"
+            ));
             return std::ptr::null_mut();
         }
         let Some(guid) = cstr(fmu_guid) else {
@@ -202,22 +224,26 @@ pub unsafe extern "C" fn fmi2Instantiate(
             "fmi2Instantiate: {} ({})",
             desc.header.model_identifier, guid
         ));
-        Box::into_raw(Box::new(inst)) as Fmi2Component
+        let c = Box::into_raw(Box::new(inst)) as Fmi2Component;
+        instances().insert(c as usize);
+        c
     });
     r.unwrap_or(std::ptr::null_mut())
 }
 
-/// fmi2FreeInstance.
+/// fmi2FreeInstance: the instance and every state it made. NULL, a freed
+/// instance (a double free) or a foreign pointer is ignored.
 ///
 /// # Safety
-/// `c` from fmi2Instantiate, not yet freed.
+/// `c` as for every call ([`with`]).
 #[unsafe(no_mangle)]
 pub unsafe extern "C" fn fmi2FreeInstance(c: Fmi2Component) {
-    if c.is_null() {
+    if c.is_null() || !instances().remove(&(c as usize)) {
         return;
     }
     let _ = catch_unwind(|| {
-        // SAFETY: the instance fmi2Instantiate boxed.
+        // SAFETY: the instance fmi2Instantiate boxed, just taken out of the
+        // registry, so this is its only free.
         drop(unsafe { Box::from_raw(c as *mut Instance) });
     });
 }
@@ -233,7 +259,7 @@ pub unsafe extern "C" fn fmi2SetDebugLogging(
     n: usize,
     categories: *const Fmi2String,
 ) -> Fmi2Status {
-    with(c, "fmi2SetDebugLogging", |i| {
+    let f = |i: &mut Instance| {
         // SAFETY: n category strings.
         let Some(cats) = (unsafe { slice(categories, n) }) else {
             return i.fail("fmi2SetDebugLogging", "categories is NULL");
@@ -253,12 +279,17 @@ pub unsafe extern "C" fn fmi2SetDebugLogging(
                 Fmi2Status::Error
             }
         }
-    })
+    };
+    // SAFETY: the caller's contract (see `with`).
+    unsafe { with(c, "fmi2SetDebugLogging", f) }
 }
 
 /// fmi2SetupExperiment: records the start time (tolerance and stop time unused).
+///
+/// # Safety
+/// `c` as for every call ([`with`]).
 #[unsafe(no_mangle)]
-pub extern "C" fn fmi2SetupExperiment(
+pub unsafe extern "C" fn fmi2SetupExperiment(
     c: Fmi2Component,
     _tolerance_defined: Fmi2Boolean,
     _tolerance: Fmi2Real,
@@ -266,7 +297,7 @@ pub extern "C" fn fmi2SetupExperiment(
     _stop_time_defined: Fmi2Boolean,
     _stop_time: Fmi2Real,
 ) -> Fmi2Status {
-    with(c, "fmi2SetupExperiment", |i| {
+    let f = |i: &mut Instance| {
         if !start_time.is_finite() {
             return i.fail(
                 "fmi2SetupExperiment",
@@ -275,57 +306,75 @@ pub extern "C" fn fmi2SetupExperiment(
         }
         i.time = start_time;
         Fmi2Status::Ok
-    })
+    };
+    // SAFETY: the caller's contract (see `with`).
+    unsafe { with(c, "fmi2SetupExperiment", f) }
 }
 
 /// fmi2EnterInitializationMode.
+///
+/// # Safety
+/// `c` as for every call ([`with`]).
 #[unsafe(no_mangle)]
-pub extern "C" fn fmi2EnterInitializationMode(c: Fmi2Component) -> Fmi2Status {
-    with(c, "fmi2EnterInitializationMode", |i| {
+pub unsafe extern "C" fn fmi2EnterInitializationMode(c: Fmi2Component) -> Fmi2Status {
+    let f = |i: &mut Instance| {
         i.state = st::INIT;
         Fmi2Status::Ok
-    })
+    };
+    // SAFETY: the caller's contract (see `with`).
+    unsafe { with(c, "fmi2EnterInitializationMode", f) }
 }
 
 /// fmi2ExitInitializationMode: the model builds itself from its parameters.
+///
+/// # Safety
+/// `c` as for every call ([`with`]).
 #[unsafe(no_mangle)]
-pub extern "C" fn fmi2ExitInitializationMode(c: Fmi2Component) -> Fmi2Status {
-    with(c, "fmi2ExitInitializationMode", |i| {
-        match i.model.initialize() {
-            Ok(()) => {
-                i.state = st::STEP_COMPLETE;
-                i.event("fmi2ExitInitializationMode: ready");
-                Fmi2Status::Ok
-            }
-            Err(e) => i.fail("fmi2ExitInitializationMode", &e),
+pub unsafe extern "C" fn fmi2ExitInitializationMode(c: Fmi2Component) -> Fmi2Status {
+    let f = |i: &mut Instance| match i.model.initialize() {
+        Ok(()) => {
+            i.state = st::STEP_COMPLETE;
+            i.event("fmi2ExitInitializationMode: ready");
+            Fmi2Status::Ok
         }
-    })
+        Err(e) => i.fail("fmi2ExitInitializationMode", &e),
+    };
+    // SAFETY: the caller's contract (see `with`).
+    unsafe { with(c, "fmi2ExitInitializationMode", f) }
 }
 
 /// fmi2Terminate.
+///
+/// # Safety
+/// `c` as for every call ([`with`]).
 #[unsafe(no_mangle)]
-pub extern "C" fn fmi2Terminate(c: Fmi2Component) -> Fmi2Status {
-    with(c, "fmi2Terminate", |i| {
+pub unsafe extern "C" fn fmi2Terminate(c: Fmi2Component) -> Fmi2Status {
+    let f = |i: &mut Instance| {
         i.state = st::TERMINATED;
         Fmi2Status::Ok
-    })
+    };
+    // SAFETY: the caller's contract (see `with`).
+    unsafe { with(c, "fmi2Terminate", f) }
 }
 
 /// fmi2Reset: a fresh model with start values, back in the instantiated state
 /// (also the way out of the error state).
+///
+/// # Safety
+/// `c` as for every call ([`with`]).
 #[unsafe(no_mangle)]
-pub extern "C" fn fmi2Reset(c: Fmi2Component) -> Fmi2Status {
-    with(c, "fmi2Reset", |i| {
-        match (i.desc.make)(i.resources.as_deref()) {
-            Ok(m) => {
-                i.model = m;
-                i.state = st::INSTANTIATED;
-                i.time = 0.0;
-                Fmi2Status::Ok
-            }
-            Err(e) => i.fail("fmi2Reset", &e),
+pub unsafe extern "C" fn fmi2Reset(c: Fmi2Component) -> Fmi2Status {
+    let f = |i: &mut Instance| match (i.desc.make)(i.resources.as_deref()) {
+        Ok(m) => {
+            i.model = m;
+            i.state = st::INSTANTIATED;
+            i.time = 0.0;
+            Fmi2Status::Ok
         }
-    })
+        Err(e) => i.fail("fmi2Reset", &e),
+    };
+    // SAFETY: the caller's contract (see `with`).
+    unsafe { with(c, "fmi2Reset", f) }
 }
 
 macro_rules! getter {
@@ -341,7 +390,7 @@ macro_rules! getter {
             n: usize,
             value: *mut $cty,
         ) -> Fmi2Status {
-            with(c, $call, |i| {
+            let f = |i: &mut Instance| {
                 // SAFETY: n value references and n values.
                 let (Some(vr), Some(out)) =
                     (unsafe { slice(vr, n) }, unsafe { slice_mut(value, n) })
@@ -358,7 +407,9 @@ macro_rules! getter {
                     }
                 }
                 Fmi2Status::Ok
-            })
+            };
+            // SAFETY: the caller's contract (see `with`).
+            unsafe { with(c, $call, f) }
         }
     };
 }
@@ -378,7 +429,7 @@ pub unsafe extern "C" fn fmi2GetString(
     n: usize,
     value: *mut Fmi2String,
 ) -> Fmi2Status {
-    with(c, "fmi2GetString", |i| {
+    let f = |i: &mut Instance| {
         // SAFETY: n value references and n values.
         let (Some(vr), Some(out)) = (unsafe { slice(vr, n) }, unsafe { slice_mut(value, n) })
         else {
@@ -401,7 +452,9 @@ pub unsafe extern "C" fn fmi2GetString(
         }
         i.strings = held;
         Fmi2Status::Ok
-    })
+    };
+    // SAFETY: the caller's contract (see `with`).
+    unsafe { with(c, "fmi2GetString", f) }
 }
 
 macro_rules! setter {
@@ -418,7 +471,7 @@ macro_rules! setter {
             n: usize,
             value: *const $cty,
         ) -> Fmi2Status {
-            with(c, $call, |i| {
+            let f = |i: &mut Instance| {
                 // SAFETY: n value references and n values.
                 let (Some(vr), Some(vals)) = (unsafe { slice(vr, n) }, unsafe { slice(value, n) })
                 else {
@@ -432,7 +485,9 @@ macro_rules! setter {
                     }
                 }
                 Fmi2Status::Ok
-            })
+            };
+            // SAFETY: the caller's contract (see `with`).
+            unsafe { with(c, $call, f) }
         }
     };
 }
@@ -469,124 +524,235 @@ setter!(
     }
 );
 
-/// A saved state: the communication point and the model's bytes.
-struct Saved(Vec<u8>);
-
+/// What a state holds: the communication point, then the model's bytes.
 fn pack(i: &Instance) -> Result<Vec<u8>, String> {
     let mut b = i.time.to_le_bytes().to_vec();
     b.extend(i.model.save()?);
     Ok(b)
 }
 
-fn unpack(i: &mut Instance, b: &[u8]) -> Result<(), String> {
-    if b.len() < 8 {
-        return Err("saved state too short".into());
+/// A state's communication point and model bytes, or why they are not one.
+fn split(b: &[u8]) -> Result<(f64, &[u8]), String> {
+    let Some((t, rest)) = b.split_first_chunk::<8>() else {
+        return Err(format!("a state is at least 8 bytes, not {}", b.len()));
+    };
+    let t = f64::from_le_bytes(*t);
+    if !t.is_finite() {
+        return Err(format!("the state's communication point {t} is not finite"));
     }
-    let mut t = [0u8; 8];
-    t.copy_from_slice(&b[..8]);
-    i.model.restore(&b[8..])?;
-    i.time = f64::from_le_bytes(t);
+    Ok((t, rest))
+}
+
+fn unpack(i: &mut Instance, b: &[u8]) -> Result<(), String> {
+    let (t, model) = split(b)?;
+    i.model.restore(model)?;
+    i.time = t;
     Ok(())
+}
+
+/// An `fmi2FMUstate*` argument, resolved without following anything this
+/// instance did not make.
+enum ByAddress {
+    /// NULL.
+    Null,
+    /// A live state passed where its address belongs (fmusim 0.0.39's slip).
+    Itself(Fmi2FmuState),
+    /// A freed state passed where its address belongs.
+    FreedItself,
+    /// The importer's slot, what it holds, and what that is.
+    Slot(*mut Fmi2FmuState, Fmi2FmuState, Kind),
+}
+
+/// Resolve `state`, an `fmi2FMUstate*`: the state itself is recognised
+/// before the pointer is read as the address of one.
+///
+/// # Safety
+/// `state` is NULL, a state of `i`, or points to a readable and writable
+/// `fmi2FMUstate` (the standard's contract).
+unsafe fn by_address(i: &Instance, state: *mut Fmi2FmuState) -> ByAddress {
+    match i.states.kind(state as *const c_void) {
+        Kind::Null => ByAddress::Null,
+        Kind::Live => ByAddress::Itself(state as Fmi2FmuState),
+        Kind::Freed => ByAddress::FreedItself,
+        Kind::Unknown => {
+            // SAFETY: not one of this instance's states, so by the contract
+            // the importer's slot (read unaligned: nothing is assumed of it).
+            let held = unsafe { state.read_unaligned() };
+            ByAddress::Slot(state, held, i.states.kind(held))
+        }
+    }
+}
+
+/// Refuse `state` unless it is a live state of this instance.
+fn live(i: &Instance, call: &str, state: Fmi2FmuState) -> Result<(), Fmi2Status> {
+    match i.states.kind(state) {
+        Kind::Live => Ok(()),
+        Kind::Null => Err(i.refuse(call, "FMUstate is NULL")),
+        Kind::Freed => Err(i.refuse(call, "FMUstate was freed (fmi2FreeFMUstate)")),
+        Kind::Unknown => Err(i.refuse(call, "FMUstate is not a state of this instance")),
+    }
+}
+
+/// Put new state bytes where `state` (an `fmi2FMUstate*`) says: a new state
+/// into an empty slot, over the state a slot holds, or over the state
+/// itself when that was passed (with a warning).
+///
+/// # Safety
+/// As [`by_address`].
+unsafe fn store(i: &mut Instance, call: &str, state: *mut Fmi2FmuState, b: Vec<u8>) -> Fmi2Status {
+    // SAFETY: the caller's contract.
+    match unsafe { by_address(i, state) } {
+        ByAddress::Null => i.refuse(call, "FMUstate is NULL"),
+        ByAddress::Itself(s) => {
+            i.states.replace(s, b);
+            i.warn(
+                call,
+                "given an FMUstate where its address belongs (an fmi2FMUstate*); that state was overwritten",
+            )
+        }
+        ByAddress::FreedItself => i.refuse(
+            call,
+            "given a freed FMUstate where its address belongs (an fmi2FMUstate*)",
+        ),
+        ByAddress::Slot(_, s, Kind::Live) => {
+            i.states.replace(s, b);
+            Fmi2Status::Ok
+        }
+        ByAddress::Slot(slot, _, k @ (Kind::Null | Kind::Freed)) => {
+            let s = i.states.make(b);
+            // SAFETY: the importer's slot (by_address's contract).
+            unsafe { slot.write_unaligned(s) };
+            if k == Kind::Freed {
+                i.warn(call, "*FMUstate was a freed state; a new one was made")
+            } else {
+                Fmi2Status::Ok
+            }
+        }
+        ByAddress::Slot(_, _, Kind::Unknown) => i.refuse(
+            call,
+            "*FMUstate is neither NULL nor a state of this instance",
+        ),
+    }
 }
 
 /// fmi2GetFMUstate: a copy of everything the instance would need to continue.
 ///
 /// # Safety
-/// `state` points to a state pointer (NULL for a new one).
+/// `c` as for every call ([`with`]); `state` is NULL, a state of `c`, or
+/// points to an `fmi2FMUstate` that is NULL or any pointer (only one this
+/// instance made is overwritten; others are refused).
 #[unsafe(no_mangle)]
 pub unsafe extern "C" fn fmi2GetFMUstate(c: Fmi2Component, state: *mut Fmi2FmuState) -> Fmi2Status {
-    with(c, "fmi2GetFMUstate", |i| {
-        if state.is_null() {
-            return i.fail("fmi2GetFMUstate", "FMUstate is NULL");
-        }
-        match pack(i) {
-            Ok(b) => {
-                // SAFETY: state is a valid pointer to a state pointer.
-                let slot = unsafe { &mut *state };
-                if slot.is_null() {
-                    *slot = Box::into_raw(Box::new(Saved(b))) as Fmi2FmuState;
-                } else {
-                    // SAFETY: a state this library made.
-                    unsafe { (*(*slot as *mut Saved)).0 = b };
-                }
-                Fmi2Status::Ok
-            }
-            Err(e) => i.fail("fmi2GetFMUstate", &e),
-        }
-    })
+    const CALL: &str = "fmi2GetFMUstate";
+    let f = |i: &mut Instance| match pack(i) {
+        // SAFETY: the caller's contract on `state`.
+        Ok(b) => unsafe { store(i, CALL, state, b) },
+        Err(e) => i.fail(CALL, &e),
+    };
+    // SAFETY: the caller's contract.
+    unsafe { with(c, CALL, f) }
 }
 
-/// fmi2SetFMUstate.
+/// fmi2SetFMUstate: a state of this instance, not freed; anything else is
+/// refused (fmi2Error, the instance unchanged).
 ///
 /// # Safety
-/// `state` from fmi2GetFMUstate or fmi2DeSerializeFMUstate.
+/// `c` as for every call ([`with`]); `state` may be any pointer (it is only
+/// followed once found among this instance's states).
 #[unsafe(no_mangle)]
 pub unsafe extern "C" fn fmi2SetFMUstate(c: Fmi2Component, state: Fmi2FmuState) -> Fmi2Status {
-    with(c, "fmi2SetFMUstate", |i| {
-        if state.is_null() {
-            return i.fail("fmi2SetFMUstate", "FMUstate is NULL");
+    const CALL: &str = "fmi2SetFMUstate";
+    let f = |i: &mut Instance| {
+        if let Err(s) = live(i, CALL, state) {
+            return s;
         }
-        // SAFETY: a state this library made.
-        let bytes = unsafe { &(*(state as *const Saved)).0 };
-        match unpack(i, bytes) {
+        let bytes = i.states.bytes(state).unwrap_or_default().to_vec();
+        match unpack(i, &bytes) {
             Ok(()) => {
                 if i.state & (st::ERROR | st::STEP_FAILED | st::STEP_CANCELED) != 0 {
                     i.state = st::STEP_COMPLETE;
                 }
                 Fmi2Status::Ok
             }
-            Err(e) => i.fail("fmi2SetFMUstate", &e),
+            Err(e) => i.fail(CALL, &e),
         }
-    })
+    };
+    // SAFETY: the caller's contract.
+    unsafe { with(c, CALL, f) }
 }
 
-/// fmi2FreeFMUstate.
+/// fmi2FreeFMUstate: frees `*state` and sets it to NULL. Given the state
+/// itself instead of its address, frees it once with a warning; a double
+/// free or a foreign state is refused.
 ///
 /// # Safety
-/// `state` points to a state pointer this library made (or NULL).
+/// `c` as for every call ([`with`]); `state` is NULL, a state of `c`, or
+/// points to a readable and writable `fmi2FMUstate`.
 #[unsafe(no_mangle)]
 pub unsafe extern "C" fn fmi2FreeFMUstate(
     c: Fmi2Component,
     state: *mut Fmi2FmuState,
 ) -> Fmi2Status {
-    with(c, "fmi2FreeFMUstate", |_| {
-        if !state.is_null() {
-            // SAFETY: a valid pointer to a state pointer.
-            let slot = unsafe { &mut *state };
-            if !slot.is_null() {
-                // SAFETY: boxed by fmi2GetFMUstate or fmi2DeSerializeFMUstate.
-                drop(unsafe { Box::from_raw(*slot as *mut Saved) });
-                *slot = std::ptr::null_mut();
-            }
+    const CALL: &str = "fmi2FreeFMUstate";
+    // SAFETY: the caller's contract on `state`.
+    let f = |i: &mut Instance| match unsafe { by_address(i, state) } {
+        ByAddress::Null | ByAddress::Slot(_, _, Kind::Null) => Fmi2Status::Ok,
+        ByAddress::Itself(s) => {
+            i.states.free(s);
+            i.warn(
+                CALL,
+                "given the FMUstate itself where its address belongs (an fmi2FMUstate*); it was freed",
+            )
         }
-        Fmi2Status::Ok
-    })
+        ByAddress::Slot(slot, s, Kind::Live) => {
+            i.states.free(s);
+            // SAFETY: the importer's slot.
+            unsafe { slot.write_unaligned(std::ptr::null_mut()) };
+            Fmi2Status::Ok
+        }
+        ByAddress::FreedItself | ByAddress::Slot(_, _, Kind::Freed) => {
+            i.refuse(CALL, "this FMUstate was already freed (a double free)")
+        }
+        ByAddress::Slot(_, _, Kind::Unknown) => {
+            i.refuse(CALL, "*FMUstate is not a state of this instance")
+        }
+    };
+    // SAFETY: the caller's contract.
+    unsafe { with(c, CALL, f) }
 }
 
 /// fmi2SerializedFMUstateSize.
 ///
 /// # Safety
-/// `state` made by this library; `size` valid.
+/// `c` as for every call ([`with`]); `state` any pointer (checked as in
+/// fmi2SetFMUstate); `size` NULL or writable.
 #[unsafe(no_mangle)]
 pub unsafe extern "C" fn fmi2SerializedFMUstateSize(
     c: Fmi2Component,
     state: Fmi2FmuState,
     size: *mut usize,
 ) -> Fmi2Status {
-    with(c, "fmi2SerializedFMUstateSize", |i| {
-        if state.is_null() || size.is_null() {
-            return i.fail("fmi2SerializedFMUstateSize", "FMUstate or size is NULL");
+    const CALL: &str = "fmi2SerializedFMUstateSize";
+    let f = |i: &mut Instance| {
+        if let Err(s) = live(i, CALL, state) {
+            return s;
         }
-        // SAFETY: valid pointers.
-        unsafe { *size = (*(state as *const Saved)).0.len() };
+        if size.is_null() {
+            return i.refuse(CALL, "size is NULL");
+        }
+        // SAFETY: a non-null size is writable (the caller's contract).
+        unsafe { size.write_unaligned(i.states.bytes(state).map_or(0, <[u8]>::len)) };
         Fmi2Status::Ok
-    })
+    };
+    // SAFETY: the caller's contract.
+    unsafe { with(c, CALL, f) }
 }
 
 /// fmi2SerializeFMUstate.
 ///
 /// # Safety
-/// `state` made by this library; `bytes` has room for `size` bytes.
+/// `c` as for every call ([`with`]); `state` any pointer (checked as in
+/// fmi2SetFMUstate); `bytes` NULL or has room for `size` bytes.
 #[unsafe(no_mangle)]
 pub unsafe extern "C" fn fmi2SerializeFMUstate(
     c: Fmi2Component,
@@ -594,29 +760,36 @@ pub unsafe extern "C" fn fmi2SerializeFMUstate(
     bytes: *mut Fmi2Byte,
     size: usize,
 ) -> Fmi2Status {
-    with(c, "fmi2SerializeFMUstate", |i| {
-        if state.is_null() || bytes.is_null() {
-            return i.fail("fmi2SerializeFMUstate", "FMUstate or bytes is NULL");
+    const CALL: &str = "fmi2SerializeFMUstate";
+    let f = |i: &mut Instance| {
+        if let Err(s) = live(i, CALL, state) {
+            return s;
         }
-        // SAFETY: a state this library made.
-        let b = unsafe { &(*(state as *const Saved)).0 };
+        if bytes.is_null() {
+            return i.refuse(CALL, "serializedState is NULL");
+        }
+        let b = i.states.bytes(state).unwrap_or_default();
         if size < b.len() {
-            return i.fail(
-                "fmi2SerializeFMUstate",
+            return i.refuse(
+                CALL,
                 &format!("size {size} is less than the {} bytes needed", b.len()),
             );
         }
         // SAFETY: bytes has room for size >= b.len() bytes.
         unsafe { std::ptr::copy_nonoverlapping(b.as_ptr(), bytes as *mut u8, b.len()) };
         Fmi2Status::Ok
-    })
+    };
+    // SAFETY: the caller's contract.
+    unsafe { with(c, CALL, f) }
 }
 
 /// fmi2DeSerializeFMUstate: the bytes are checked by restoring them into a
-/// scratch model, so garbage is refused here and not at fmi2SetFMUstate.
+/// scratch model, so garbage is refused here and not at fmi2SetFMUstate;
+/// where the state goes is as in fmi2GetFMUstate.
 ///
 /// # Safety
-/// `bytes` holds `size` bytes; `state` points to a state pointer.
+/// `c` as for every call ([`with`]); `bytes` NULL or holds `size` bytes;
+/// `state` as in fmi2GetFMUstate.
 #[unsafe(no_mangle)]
 pub unsafe extern "C" fn fmi2DeSerializeFMUstate(
     c: Fmi2Component,
@@ -624,48 +797,46 @@ pub unsafe extern "C" fn fmi2DeSerializeFMUstate(
     size: usize,
     state: *mut Fmi2FmuState,
 ) -> Fmi2Status {
-    with(c, "fmi2DeSerializeFMUstate", |i| {
-        if state.is_null() {
-            return i.fail("fmi2DeSerializeFMUstate", "FMUstate is NULL");
-        }
-        // SAFETY: size bytes.
+    const CALL: &str = "fmi2DeSerializeFMUstate";
+    let f = |i: &mut Instance| {
+        // SAFETY: size bytes (the caller's contract).
         let Some(b) = (unsafe { slice(bytes as *const u8, size) }) else {
-            return i.fail("fmi2DeSerializeFMUstate", "bytes is NULL");
+            return i.refuse(CALL, "serializedState is NULL");
         };
-        let check = (i.desc.make)(i.resources.as_deref()).and_then(|mut m| {
-            if b.len() < 8 {
-                return Err("serialized state too short".into());
-            }
-            m.restore(&b[8..])
+        let check = split(b).and_then(|(_, model)| {
+            (i.desc.make)(i.resources.as_deref()).and_then(|mut m| m.restore(model))
         });
         if let Err(e) = check {
-            return i.fail("fmi2DeSerializeFMUstate", &e);
+            return i.refuse(CALL, &format!("not a state of this model: {e}"));
         }
-        // SAFETY: a valid pointer to a state pointer.
-        let slot = unsafe { &mut *state };
-        if !slot.is_null() {
-            // SAFETY: a state this library made.
-            drop(unsafe { Box::from_raw(*slot as *mut Saved) });
-        }
-        *slot = Box::into_raw(Box::new(Saved(b.to_vec()))) as Fmi2FmuState;
-        Fmi2Status::Ok
-    })
+        // SAFETY: the caller's contract on `state`.
+        unsafe { store(i, CALL, state, b.to_vec()) }
+    };
+    // SAFETY: the caller's contract.
+    unsafe { with(c, CALL, f) }
 }
 
-fn unsupported(c: Fmi2Component, call: &str, what: &str) -> Fmi2Status {
-    with(c, call, |i| {
+/// # Safety
+/// As [`with`].
+unsafe fn unsupported(c: Fmi2Component, call: &str, what: &str) -> Fmi2Status {
+    let f = |i: &mut Instance| {
         i.log(
             Fmi2Status::Error,
             2,
             &format!("{call}: {what} not supported"),
         );
         Fmi2Status::Error
-    })
+    };
+    // SAFETY: the caller's contract (see `with`).
+    unsafe { with(c, call, f) }
 }
 
 /// fmi2GetDirectionalDerivative: not supported (fmi2Error, logged).
+///
+/// # Safety
+/// `c` as for every call ([`with`]).
 #[unsafe(no_mangle)]
-pub extern "C" fn fmi2GetDirectionalDerivative(
+pub unsafe extern "C" fn fmi2GetDirectionalDerivative(
     c: Fmi2Component,
     _unknown: *const Fmi2ValueReference,
     _n_unknown: usize,
@@ -674,46 +845,60 @@ pub extern "C" fn fmi2GetDirectionalDerivative(
     _dv_known: *const Fmi2Real,
     _dv_unknown: *mut Fmi2Real,
 ) -> Fmi2Status {
-    unsupported(
-        c,
-        "fmi2GetDirectionalDerivative",
-        "directional derivatives are",
-    )
+    // SAFETY: the caller's contract (see `with`).
+    unsafe {
+        unsupported(
+            c,
+            "fmi2GetDirectionalDerivative",
+            "directional derivatives are",
+        )
+    }
 }
 
 /// fmi2SetRealInputDerivatives: not supported (fmi2Error, logged).
+///
+/// # Safety
+/// `c` as for every call ([`with`]).
 #[unsafe(no_mangle)]
-pub extern "C" fn fmi2SetRealInputDerivatives(
+pub unsafe extern "C" fn fmi2SetRealInputDerivatives(
     c: Fmi2Component,
     _vr: *const Fmi2ValueReference,
     _n: usize,
     _order: *const Fmi2Integer,
     _value: *const Fmi2Real,
 ) -> Fmi2Status {
-    unsupported(c, "fmi2SetRealInputDerivatives", "input derivatives are")
+    // SAFETY: the caller's contract (see `with`).
+    unsafe { unsupported(c, "fmi2SetRealInputDerivatives", "input derivatives are") }
 }
 
 /// fmi2GetRealOutputDerivatives: not supported (fmi2Error, logged).
+///
+/// # Safety
+/// `c` as for every call ([`with`]).
 #[unsafe(no_mangle)]
-pub extern "C" fn fmi2GetRealOutputDerivatives(
+pub unsafe extern "C" fn fmi2GetRealOutputDerivatives(
     c: Fmi2Component,
     _vr: *const Fmi2ValueReference,
     _n: usize,
     _order: *const Fmi2Integer,
     _value: *mut Fmi2Real,
 ) -> Fmi2Status {
-    unsupported(c, "fmi2GetRealOutputDerivatives", "output derivatives are")
+    // SAFETY: the caller's contract (see `with`).
+    unsafe { unsupported(c, "fmi2GetRealOutputDerivatives", "output derivatives are") }
 }
 
 /// fmi2DoStep: one step from `t` by `h` (synchronous).
+///
+/// # Safety
+/// `c` as for every call ([`with`]).
 #[unsafe(no_mangle)]
-pub extern "C" fn fmi2DoStep(
+pub unsafe extern "C" fn fmi2DoStep(
     c: Fmi2Component,
     t: Fmi2Real,
     h: Fmi2Real,
     _no_set_prior: Fmi2Boolean,
 ) -> Fmi2Status {
-    with(c, "fmi2DoStep", |i| {
+    let f = |i: &mut Instance| {
         if !(t.is_finite() && h.is_finite() && h > 0.0) {
             return i.fail("fmi2DoStep", &format!("currentCommunicationPoint {t} and communicationStepSize {h} must be finite, the step positive"));
         }
@@ -724,96 +909,147 @@ pub extern "C" fn fmi2DoStep(
             }
             Err(e) => i.fail("fmi2DoStep", &e),
         }
-    })
+    };
+    // SAFETY: the caller's contract (see `with`).
+    unsafe { with(c, "fmi2DoStep", f) }
 }
 
 /// fmi2CancelStep: steps are synchronous, so there is never one to cancel.
+///
+/// # Safety
+/// `c` as for every call ([`with`]).
 #[unsafe(no_mangle)]
-pub extern "C" fn fmi2CancelStep(c: Fmi2Component) -> Fmi2Status {
-    with(c, "fmi2CancelStep", |_| Fmi2Status::Error)
+pub unsafe extern "C" fn fmi2CancelStep(c: Fmi2Component) -> Fmi2Status {
+    // SAFETY: the caller's contract (see `with`).
+    unsafe { with(c, "fmi2CancelStep", |_| Fmi2Status::Error) }
+}
+
+/// Refuse an `fmi2StatusKind` outside the standard's four.
+fn status_kind(i: &Instance, call: &str, s: Fmi2StatusKind) -> Result<(), Fmi2Status> {
+    if (FMI2_DO_STEP_STATUS..=FMI2_TERMINATED).contains(&s) {
+        Ok(())
+    } else {
+        Err(i.refuse(
+            call,
+            &format!("fmi2StatusKind {s} is none of fmi2DoStepStatus (0) to fmi2Terminated (3)"),
+        ))
+    }
 }
 
 /// fmi2GetStatus: only for asynchronous steps; fmi2Discard.
+///
+/// # Safety
+/// `c` as for every call ([`with`]); `value` is never written.
 #[unsafe(no_mangle)]
-pub extern "C" fn fmi2GetStatus(
+pub unsafe extern "C" fn fmi2GetStatus(
     c: Fmi2Component,
-    _s: Fmi2StatusKind,
+    s: Fmi2StatusKind,
     _v: *mut Fmi2Status,
 ) -> Fmi2Status {
-    with(c, "fmi2GetStatus", |i| {
+    const CALL: &str = "fmi2GetStatus";
+    let f = |i: &mut Instance| {
+        if let Err(e) = status_kind(i, CALL, s) {
+            return e;
+        }
         i.log(
             Fmi2Status::Discard,
             0,
             "fmi2GetStatus: steps are synchronous",
         );
         Fmi2Status::Discard
-    })
+    };
+    // SAFETY: the caller's contract.
+    unsafe { with(c, CALL, f) }
 }
 
 /// fmi2GetRealStatus: fmi2LastSuccessfulTime.
 ///
 /// # Safety
-/// `value` valid.
+/// `c` as for every call ([`with`]); `value` NULL or writable.
 #[unsafe(no_mangle)]
 pub unsafe extern "C" fn fmi2GetRealStatus(
     c: Fmi2Component,
     s: Fmi2StatusKind,
     value: *mut Fmi2Real,
 ) -> Fmi2Status {
-    with(c, "fmi2GetRealStatus", |i| {
-        if value.is_null() {
-            return i.fail("fmi2GetRealStatus", "value is NULL");
+    const CALL: &str = "fmi2GetRealStatus";
+    let f = |i: &mut Instance| {
+        if let Err(e) = status_kind(i, CALL, s) {
+            return e;
         }
-        if s as i32 == Fmi2StatusKind::LastSuccessfulTime as i32 {
-            // SAFETY: valid pointer.
-            unsafe { *value = i.time };
+        if value.is_null() {
+            return i.refuse(CALL, "value is NULL");
+        }
+        if s == FMI2_LAST_SUCCESSFUL_TIME {
+            // SAFETY: non-null, so writable (the caller's contract).
+            unsafe { value.write_unaligned(i.time) };
             Fmi2Status::Ok
         } else {
             Fmi2Status::Discard
         }
-    })
+    };
+    // SAFETY: the caller's contract.
+    unsafe { with(c, CALL, f) }
 }
 
 /// fmi2GetIntegerStatus: nothing to report; fmi2Discard.
+///
+/// # Safety
+/// `c` as for every call ([`with`]); `value` is never written.
 #[unsafe(no_mangle)]
-pub extern "C" fn fmi2GetIntegerStatus(
+pub unsafe extern "C" fn fmi2GetIntegerStatus(
     c: Fmi2Component,
-    _s: Fmi2StatusKind,
+    s: Fmi2StatusKind,
     _v: *mut Fmi2Integer,
 ) -> Fmi2Status {
-    with(c, "fmi2GetIntegerStatus", |_| Fmi2Status::Discard)
+    const CALL: &str = "fmi2GetIntegerStatus";
+    let f = |i: &mut Instance| status_kind(i, CALL, s).err().unwrap_or(Fmi2Status::Discard);
+    // SAFETY: the caller's contract.
+    unsafe { with(c, CALL, f) }
 }
 
 /// fmi2GetBooleanStatus: fmi2Terminated is always false.
 ///
 /// # Safety
-/// `value` valid.
+/// `c` as for every call ([`with`]); `value` NULL or writable.
 #[unsafe(no_mangle)]
 pub unsafe extern "C" fn fmi2GetBooleanStatus(
     c: Fmi2Component,
     s: Fmi2StatusKind,
     value: *mut Fmi2Boolean,
 ) -> Fmi2Status {
-    with(c, "fmi2GetBooleanStatus", |i| {
-        if value.is_null() {
-            return i.fail("fmi2GetBooleanStatus", "value is NULL");
+    const CALL: &str = "fmi2GetBooleanStatus";
+    let f = |i: &mut Instance| {
+        if let Err(e) = status_kind(i, CALL, s) {
+            return e;
         }
-        if s as i32 == Fmi2StatusKind::Terminated as i32 {
-            // SAFETY: valid pointer.
-            unsafe { *value = 0 };
+        if value.is_null() {
+            return i.refuse(CALL, "value is NULL");
+        }
+        if s == FMI2_TERMINATED {
+            // SAFETY: non-null, so writable (the caller's contract).
+            unsafe { value.write_unaligned(0) };
             Fmi2Status::Ok
         } else {
             Fmi2Status::Discard
         }
-    })
+    };
+    // SAFETY: the caller's contract.
+    unsafe { with(c, CALL, f) }
 }
 
 /// fmi2GetStringStatus: nothing to report; fmi2Discard.
+///
+/// # Safety
+/// `c` as for every call ([`with`]); `value` is never written.
 #[unsafe(no_mangle)]
-pub extern "C" fn fmi2GetStringStatus(
+pub unsafe extern "C" fn fmi2GetStringStatus(
     c: Fmi2Component,
-    _s: Fmi2StatusKind,
+    s: Fmi2StatusKind,
     _v: *mut Fmi2String,
 ) -> Fmi2Status {
-    with(c, "fmi2GetStringStatus", |_| Fmi2Status::Discard)
+    const CALL: &str = "fmi2GetStringStatus";
+    let f = |i: &mut Instance| status_kind(i, CALL, s).err().unwrap_or(Fmi2Status::Discard);
+    // SAFETY: the caller's contract.
+    unsafe { with(c, CALL, f) }
 }

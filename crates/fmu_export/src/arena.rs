@@ -10,6 +10,11 @@ use operant_sim::{Body, Scenario, World};
 use serde::{Deserialize, Serialize};
 use std::path::{Path, PathBuf};
 
+/// The most physics steps one doStep runs (200 s at the bodies' 10 ms):
+/// a step size, or a restored time step, that asks for more is refused
+/// rather than left to run for hours.
+pub const MAX_PHYSICS_STEPS: usize = 20_000;
+
 /// (modelIdentifier, body, default scenario): the arena variants.
 pub const VARIANTS: [(&str, &str, &str); 3] = [
     ("OperantArenaKhepera", "khepera", "khepera_cluttered"),
@@ -311,7 +316,14 @@ impl Model for ArenaModel {
 
     fn do_step(&mut self, _t: f64, h: f64) -> Result<(), String> {
         let w = self.world.as_mut().ok_or("not initialised")?;
-        let n = ((h / w.body.dt).round() as usize).max(1);
+        let steps = (h / w.body.dt).round();
+        if steps.is_nan() || steps > MAX_PHYSICS_STEPS as f64 {
+            return Err(format!(
+                "communicationStepSize {h} s is {steps} physics steps of {} s; at most {MAX_PHYSICS_STEPS} per doStep (split the step)",
+                w.body.dt
+            ));
+        }
+        let n = (steps as usize).max(1);
         let mut hit = false;
         for _ in 0..n {
             hit |= w.drive(self.wheels.0, self.wheels.1);

@@ -13,6 +13,7 @@ use operant_core::{
 use operant_sim::Body;
 use serde::{Deserialize, Serialize};
 use std::path::Path;
+use std::sync::OnceLock;
 
 /// (modelIdentifier, body): the controller variants. The layout is the body's
 /// with every sensor used, so it matches `OperantArena` of the same body.
@@ -147,7 +148,21 @@ struct Layout {
     end: usize,
 }
 
-fn table(body_name: &str) -> (Vec<Var>, Layout, SensorLayout, Wheels) {
+/// The variable table of `body_name`'s controller, built once: every
+/// instance (and fmi2DeSerializeFMUstate's scratch model) needs its layout,
+/// and building it costs a hundred times what the rest of an instance does.
+fn table(body_name: &str) -> &'static (Vec<Var>, Layout, SensorLayout, Wheels) {
+    type Table = (Vec<Var>, Layout, SensorLayout, Wheels);
+    static T: [OnceLock<Table>; 3] = [OnceLock::new(), OnceLock::new(), OnceLock::new()];
+    let k = match body_name {
+        "pioneer" => 1,
+        "epuck" => 2,
+        _ => 0,
+    };
+    T[k].get_or_init(|| build_table(body_name))
+}
+
+fn build_table(body_name: &str) -> (Vec<Var>, Layout, SensorLayout, Wheels) {
     let b = body(body_name);
     let (layout, wheels) = b.layout();
     let mut v: Vec<Var> = param_values(&Params::default())
@@ -320,7 +335,7 @@ pub fn descriptions() -> Vec<Description> {
     VARIANTS
         .iter()
         .map(|&(id, body_name)| {
-            let (vars, _, _, _) = table(body_name);
+            let vars = table(body_name).0.clone();
             Description {
                 header: Header {
                     model_identifier: id,
@@ -422,6 +437,7 @@ impl ControllerModel {
     /// gives the learned start state.
     pub fn new(body_name: &str, resources: Option<&Path>) -> Result<Self, String> {
         let (_, idx, layout, wheels) = table(body_name);
+        let (idx, layout, wheels) = (*idx, layout.clone(), *wheels);
         let start = match resources.map(|r| r.join(START_STATE)) {
             Some(f) if f.exists() => {
                 let text =

@@ -3,6 +3,7 @@
 //! calls the model.
 
 use crate::model::{Description, Model};
+use crate::states::States;
 use crate::types::{Fmi2CallbackLogger, Fmi2ComponentEnvironment, Fmi2Status};
 use crate::vars::{Causality, Value, Variability};
 use std::ffi::CString;
@@ -109,6 +110,8 @@ pub struct Instance {
     pub resources: Option<PathBuf>,
     /// Strings handed out by the last fmi2GetString, kept alive until the next.
     pub strings: Vec<CString>,
+    /// The FMU states this instance made.
+    pub states: States,
     logger: Fmi2CallbackLogger,
     env: Fmi2ComponentEnvironment,
     logging_on: bool,
@@ -134,6 +137,7 @@ impl Instance {
             time: 0.0,
             resources,
             strings: Vec::new(),
+            states: States::default(),
             logger,
             env,
             logging_on,
@@ -175,6 +179,22 @@ impl Instance {
         self.log(Fmi2Status::Error, 2, &format!("{call}: {msg}"));
         self.state = st::ERROR;
         Fmi2Status::Error
+    }
+
+    /// A call's argument was refused and nothing was changed: log it and
+    /// return fmi2Error, leaving the instance in its state (so that an
+    /// importer's slip with a state pointer or a status kind costs it
+    /// nothing it had).
+    pub fn refuse(&self, call: &str, msg: &str) -> Fmi2Status {
+        self.log(Fmi2Status::Error, 2, &format!("{call}: {msg}"));
+        Fmi2Status::Error
+    }
+
+    /// A call did what was asked but something was off: log a warning and
+    /// return fmi2Warning.
+    pub fn warn(&self, call: &str, msg: &str) -> Fmi2Status {
+        self.log(Fmi2Status::Warning, 1, &format!("{call}: {msg}"));
+        Fmi2Status::Warning
     }
 
     /// Log a call at the events category.

@@ -39,29 +39,24 @@ pub enum Fmi2Status {
     Pending = 5,
 }
 
-/// fmi2Type.
-#[repr(C)]
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
-pub enum Fmi2Type {
-    /// Model Exchange.
-    ModelExchange = 0,
-    /// Co-Simulation.
-    CoSimulation = 1,
-}
+/// fmi2Type, read as the C `int` it is: a Rust enum given an out-of-range
+/// value by an importer would be undefined behaviour before any check ran.
+pub type Fmi2Type = c_int;
+/// fmi2ModelExchange.
+pub const FMI2_MODEL_EXCHANGE: Fmi2Type = 0;
+/// fmi2CoSimulation.
+pub const FMI2_CO_SIMULATION: Fmi2Type = 1;
 
-/// fmi2StatusKind.
-#[repr(C)]
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
-pub enum Fmi2StatusKind {
-    /// fmi2DoStepStatus.
-    DoStepStatus = 0,
-    /// fmi2PendingStatus.
-    PendingStatus = 1,
-    /// fmi2LastSuccessfulTime.
-    LastSuccessfulTime = 2,
-    /// fmi2Terminated.
-    Terminated = 3,
-}
+/// fmi2StatusKind, read as a C `int` for the same reason.
+pub type Fmi2StatusKind = c_int;
+/// fmi2DoStepStatus.
+pub const FMI2_DO_STEP_STATUS: Fmi2StatusKind = 0;
+/// fmi2PendingStatus.
+pub const FMI2_PENDING_STATUS: Fmi2StatusKind = 1;
+/// fmi2LastSuccessfulTime.
+pub const FMI2_LAST_SUCCESSFUL_TIME: Fmi2StatusKind = 2;
+/// fmi2Terminated.
+pub const FMI2_TERMINATED: Fmi2StatusKind = 3;
 
 /// The importer's variadic logger: (env, instanceName, status, category, message, ...).
 /// Messages are passed fully formatted, with `%` written as `%%`.

@@ -5,7 +5,9 @@
 
 use operant_core::{Controller, Params, SensorFrame};
 use operant_fmu::abi::*;
-use operant_fmu::types::{Fmi2CallbackFunctions, Fmi2Status, Fmi2Type};
+use operant_fmu::types::{
+    FMI2_CO_SIMULATION, FMI2_MODEL_EXCHANGE, Fmi2CallbackFunctions, Fmi2Status,
+};
 use std::ffi::CString;
 
 fn guid(id: &str) -> CString {
@@ -61,7 +63,7 @@ fn run_fmu(steps: usize) -> Vec<(f64, i32, f64)> {
     let c = unsafe {
         fmi2Instantiate(
             name.as_ptr(),
-            Fmi2Type::CoSimulation,
+            FMI2_CO_SIMULATION,
             g.as_ptr(),
             std::ptr::null(),
             &cb,
@@ -70,9 +72,12 @@ fn run_fmu(steps: usize) -> Vec<(f64, i32, f64)> {
         )
     };
     assert!(!c.is_null());
-    assert_eq!(fmi2SetupExperiment(c, 0, 0.0, 0.0, 0, 0.0), Fmi2Status::Ok);
-    assert_eq!(fmi2EnterInitializationMode(c), Fmi2Status::Ok);
-    assert_eq!(fmi2ExitInitializationMode(c), Fmi2Status::Ok);
+    // SAFETY: the instance just made.
+    unsafe {
+        assert_eq!(fmi2SetupExperiment(c, 0, 0.0, 0.0, 0, 0.0), Fmi2Status::Ok);
+        assert_eq!(fmi2EnterInitializationMode(c), Fmi2Status::Ok);
+        assert_eq!(fmi2ExitInitializationMode(c), Fmi2Status::Ok);
+    }
     let inputs: Vec<u32> = (1..=8)
         .map(|i| vr(ID, &format!("proximity[{i}]")))
         .chain((1..=8).map(|i| vr(ID, &format!("light[{i}]"))))
@@ -105,10 +110,10 @@ fn run_fmu(steps: usize) -> Vec<(f64, i32, f64)> {
                 Fmi2Status::Ok
             );
         }
-        assert_eq!(fmi2DoStep(c, k as f64 * 0.1, 0.1, 1), Fmi2Status::Ok);
         let (mut o, mut w, mut y) = (0.0, 0, 0.0);
-        // SAFETY: one value each.
+        // SAFETY: the instance; one value each.
         unsafe {
+            assert_eq!(fmi2DoStep(c, k as f64 * 0.1, 0.1, 1), Fmi2Status::Ok);
             fmi2GetReal(c, &omega, 1, &mut o);
             fmi2GetInteger(c, &winner, 1, &mut w);
             fmi2GetReal(c, &fear, 1, &mut y);
@@ -153,7 +158,7 @@ fn wrong_guid_null_pointers_and_bad_order_are_refused() {
     let c = unsafe {
         fmi2Instantiate(
             name.as_ptr(),
-            Fmi2Type::CoSimulation,
+            FMI2_CO_SIMULATION,
             bad.as_ptr(),
             std::ptr::null(),
             std::ptr::null(),
@@ -167,7 +172,7 @@ fn wrong_guid_null_pointers_and_bad_order_are_refused() {
     let me = unsafe {
         fmi2Instantiate(
             name.as_ptr(),
-            Fmi2Type::ModelExchange,
+            FMI2_MODEL_EXCHANGE,
             g.as_ptr(),
             std::ptr::null(),
             std::ptr::null(),
@@ -176,48 +181,47 @@ fn wrong_guid_null_pointers_and_bad_order_are_refused() {
         )
     };
     assert!(me.is_null());
-    assert_eq!(
-        fmi2DoStep(std::ptr::null_mut(), 0.0, 0.1, 0),
-        Fmi2Status::Error
-    );
-    // SAFETY: as above.
-    let c = unsafe {
-        fmi2Instantiate(
-            name.as_ptr(),
-            Fmi2Type::CoSimulation,
-            g.as_ptr(),
-            c"file:///nonexistent%20dir/resources".as_ptr(),
-            std::ptr::null(),
-            0,
-            0,
-        )
-    };
-    assert!(!c.is_null());
-    assert_eq!(
-        fmi2DoStep(c, 0.0, 0.1, 0),
-        Fmi2Status::Error,
-        "doStep before initialisation"
-    );
-    assert_eq!(fmi2Reset(c), Fmi2Status::Ok);
-    assert_eq!(fmi2EnterInitializationMode(c), Fmi2Status::Ok);
-    assert_eq!(fmi2ExitInitializationMode(c), Fmi2Status::Ok);
-    let v = vr(ID, "proximity[1]");
-    // SAFETY: null value array with n = 1 is refused, not read.
-    assert_eq!(
-        unsafe { fmi2SetReal(c, &v, 1, std::ptr::null()) },
-        Fmi2Status::Error
-    );
-    assert_eq!(fmi2Reset(c), Fmi2Status::Ok);
-    assert_eq!(fmi2EnterInitializationMode(c), Fmi2Status::Ok);
-    assert_eq!(fmi2ExitInitializationMode(c), Fmi2Status::Ok);
-    assert_eq!(
-        fmi2DoStep(c, 0.0, -1.0, 0),
-        Fmi2Status::Error,
-        "negative step"
-    );
-    assert_eq!(fmi2Reset(c), Fmi2Status::Ok);
-    // SAFETY: the instance.
-    unsafe { fmi2FreeInstance(c) };
+    // SAFETY: NULL, foreign and valid components and arrays of the given
+    // lengths; the calls refuse what is not theirs.
+    unsafe {
+        assert_eq!(
+            fmi2DoStep(std::ptr::null_mut(), 0.0, 0.1, 0),
+            Fmi2Status::Error
+        );
+        let c = {
+            fmi2Instantiate(
+                name.as_ptr(),
+                FMI2_CO_SIMULATION,
+                g.as_ptr(),
+                c"file:///nonexistent%20dir/resources".as_ptr(),
+                std::ptr::null(),
+                0,
+                0,
+            )
+        };
+        assert!(!c.is_null());
+        assert_eq!(
+            fmi2DoStep(c, 0.0, 0.1, 0),
+            Fmi2Status::Error,
+            "doStep before initialisation"
+        );
+        assert_eq!(fmi2Reset(c), Fmi2Status::Ok);
+        assert_eq!(fmi2EnterInitializationMode(c), Fmi2Status::Ok);
+        assert_eq!(fmi2ExitInitializationMode(c), Fmi2Status::Ok);
+        let v = vr(ID, "proximity[1]");
+        // A null value array with n = 1 is refused, not read.
+        assert_eq!(fmi2SetReal(c, &v, 1, std::ptr::null()), Fmi2Status::Error);
+        assert_eq!(fmi2Reset(c), Fmi2Status::Ok);
+        assert_eq!(fmi2EnterInitializationMode(c), Fmi2Status::Ok);
+        assert_eq!(fmi2ExitInitializationMode(c), Fmi2Status::Ok);
+        assert_eq!(
+            fmi2DoStep(c, 0.0, -1.0, 0),
+            Fmi2Status::Error,
+            "negative step"
+        );
+        assert_eq!(fmi2Reset(c), Fmi2Status::Ok);
+        fmi2FreeInstance(c);
+    }
     assert_eq!(
         resource_dir("file:///a%20b/resources").unwrap(),
         std::path::PathBuf::from("/a b/resources")

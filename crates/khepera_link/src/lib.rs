@@ -1,6 +1,6 @@
 //! # khepera-link
 //!
-//! Drive a Khepera I or II over its serial ASCII protocol (PROTOCOLS.md
+//! Drive a Khepera I or II over its serial ASCII protocol (docs/protocols.md
 //! section 1) with the operant learning controller, on the shared loop of
 //! `operant-link`. The protocol is sans-IO ([`protocol`], [`lines`],
 //! [`session`]); [`robot`] puts it on a port; [`virtual_robot`] and

@@ -1,4 +1,4 @@
-//! Between SI and the Khepera's units (PROTOCOLS.md section 1): speed 1 unit
+//! Between SI and the Khepera's units (docs/protocols.md section 1): speed 1 unit
 //! = 1 pulse per 10 ms = 8 mm/s; odometry 0.08 mm per pulse; 53 mm wheel
 //! base. Wheel speeds are quantised with error diffusion (operant-link's
 //! `Quantiser`).
@@ -57,7 +57,7 @@ mod tests {
 
     #[test]
     fn the_worked_example_turns_clockwise_at_three_radians_per_second() {
-        // PROTOCOLS.md: D,10,-10 is left +80 mm/s, right -80 mm/s: omega = -160/53.
+        // docs/protocols.md: D,10,-10 is left +80 mm/s, right -80 mm/s: omega = -160/53.
         let mut q = quantiser(127);
         assert_eq!(q.units(0.08, -0.08), (10, -10));
         let omega = (-10.0 - 10.0) * SPEED_UNIT / WHEEL_BASE;
@@ -68,7 +68,7 @@ mod tests {
     fn odometry_follows_the_counters_and_their_wrap() {
         let mut o = Odometry::default();
         o.update(0, 0);
-        // 100 mm straight: 1250 pulses (PROTOCOLS.md's H example).
+        // 100 mm straight: 1250 pulses (docs/protocols.md's H example).
         let p = o.update(1250, 1250);
         assert!((p.x - 0.1).abs() < 1e-12 && p.y.abs() < 1e-12);
         let mut o = Odometry::default();

@@ -1,4 +1,4 @@
-//! The K-Team Khepera ASCII protocol (PROTOCOLS.md section 1), sans-IO:
+//! The K-Team Khepera ASCII protocol (docs/protocols.md section 1), sans-IO:
 //! a command is an uppercase letter with optional `,<decimal>` arguments,
 //! ended by LF; the reply is the lowercase letter and `,v1,v2...`, ended by
 //! CRLF. Encoders write bytes, parsers take one line (terminator stripped)
@@ -269,7 +269,7 @@ mod tests {
 
     #[test]
     fn commands_encode_as_the_protocol_table_says() {
-        // PROTOCOLS.md section 1: `D,10,-10\n`, `H\n`.
+        // docs/protocols.md section 1: `D,10,-10\n`, `H\n`.
         assert_eq!(enc(Command::SetSpeed(10, -10)), "D,10,-10\n");
         assert_eq!(enc(Command::ReadPosition), "H\n");
         assert_eq!(enc(Command::Version), "B\n");
@@ -282,7 +282,7 @@ mod tests {
 
     #[test]
     fn replies_parse_to_typed_values() {
-        // PROTOCOLS.md section 1: `d\r\n`, `h,1250,-1250\r\n`, `b,5.02,5.01`.
+        // docs/protocols.md section 1: `d\r\n`, `h,1250,-1250\r\n`, `b,5.02,5.01`.
         assert_eq!(Reply::parse("d"), Ok(Reply::SpeedSet));
         assert_eq!(
             Reply::parse("h,1250,-1250"),

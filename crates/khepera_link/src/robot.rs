@@ -153,7 +153,7 @@ impl Khepera {
 }
 
 impl Robot for Khepera {
-    /// IR sensors 6 and 7 face backwards (PROTOCOLS.md section 1's layout).
+    /// IR sensors 6 and 7 face backwards (docs/protocols.md section 1's layout).
     fn rear_css(&self) -> Vec<usize> {
         self.cfg
             .proximity

@@ -2,7 +2,7 @@
 //!
 //! Drive an ArduPilot or PX4 ground rover over MAVLink from a companion
 //! computer with the operant learning controller, on the shared loop of
-//! `operant-link` (PROTOCOLS.md section 3). [`setpoint`] turns forward
+//! `operant-link` (docs/protocols.md section 3). [`setpoint`] turns forward
 //! speed and turn rate into the message that carries them, [`vehicle`] is
 //! the sans-IO state of the vehicle (ids, heartbeat, range CSs, speed,
 //! pose), and [`robot`] puts both on a `mavlink` crate connection.

@@ -18,7 +18,7 @@ use std::sync::atomic::{AtomicU64, Ordering};
 use std::sync::mpsc::{Receiver, RecvTimeoutError};
 use std::time::{Duration, Instant};
 
-/// ArduPilot Rover's custom modes (PROTOCOLS.md section 3).
+/// ArduPilot Rover's custom modes (docs/protocols.md section 3).
 pub mod mode {
     /// HOLD.
     pub const HOLD: u32 = 4;

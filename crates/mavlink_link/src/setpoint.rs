@@ -1,5 +1,5 @@
 //! Forward speed and turn rate to the MAVLink messages that carry them to a
-//! rover (PROTOCOLS.md section 3). Our angular velocity is counter-clockwise
+//! rover (docs/protocols.md section 3). Our angular velocity is counter-clockwise
 //! positive (the paper's, seen from above); MAVLink's body frame is
 //! forward-right-down, so its yaw rate is clockwise positive: yaw_rate = -omega.
 
@@ -76,7 +76,7 @@ impl Setpoint {
                     time_boot_ms,
                     target_system: t.system,
                     target_component: t.component,
-                    // Frame 8, as ArduPilot Rover takes it (PROTOCOLS.md); MAVLink
+                    // Frame 8, as ArduPilot Rover takes it (docs/protocols.md); MAVLink
                     // lists BODY_FRD (12), same axes, as its successor.
                     #[allow(deprecated)]
                     coordinate_frame: MavFrame::MAV_FRAME_BODY_NED,

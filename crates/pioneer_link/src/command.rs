@@ -1,4 +1,4 @@
-//! Client commands (PROTOCOLS.md section 2): a command byte, then an
+//! Client commands (docs/protocols.md section 2): a command byte, then an
 //! argument type byte and the argument: `0x3B` a non-negative int16
 //! (little-endian), `0x1B` a negative one sent as its absolute value, `0x2B`
 //! a string (length byte first). Encoders for the link, a parser for the

@@ -1,7 +1,7 @@
 //! # pioneer-link
 //!
 //! Drive a Pioneer (Pioneer 1 PSOS, and the P2OS, AROS and ARCOS of later
-//! Pioneers) over its client-server protocol (PROTOCOLS.md section 2) with
+//! Pioneers) over its client-server protocol (docs/protocols.md section 2) with
 //! the operant learning controller, on the shared loop of `operant-link`.
 //! The protocol is sans-IO ([`packet`], [`command`], [`sip`], [`client`]);
 //! [`robot`] puts it on a port; [`virtual_robot`] and [`serve`] are the

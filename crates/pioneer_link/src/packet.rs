@@ -1,4 +1,4 @@
-//! Pioneer packet framing (PROTOCOLS.md section 2), sans-IO: `FA FB N
+//! Pioneer packet framing (docs/protocols.md section 2), sans-IO: `FA FB N
 //! data... CK_hi CK_lo`, N = len(data) + 2; the checksum sums the data's
 //! big-endian 16-bit words modulo 2^16, XORs in an odd last byte, and is
 //! sent high byte first. The decoder finds packets in any byte stream,

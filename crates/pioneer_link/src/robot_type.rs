@@ -1,4 +1,4 @@
-//! Conversion factors per robot (PROTOCOLS.md section 2's table, from
+//! Conversion factors per robot (docs/protocols.md section 2's table, from
 //! ARIA's robot parameter files), picked by the SYNC2 subclass string or a flag.
 
 use std::str::FromStr;

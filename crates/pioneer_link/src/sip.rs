@@ -1,4 +1,4 @@
-//! The standard server information packet (SIP), PROTOCOLS.md section 2:
+//! The standard server information packet (SIP), docs/protocols.md section 2:
 //! raw fields as they are on the wire (decode and encode), and their SI
 //! values through a robot's conversion factors.
 

@@ -2,7 +2,7 @@
 //! `fmu_step` benchmark and the `abi_steps` profiling example (included by path).
 
 use operant_fmu::abi::*;
-use operant_fmu::types::{Fmi2Component, Fmi2Status, Fmi2Type};
+use operant_fmu::types::{FMI2_CO_SIMULATION, Fmi2Component, Fmi2Status};
 use operant_fmu::vars::Causality;
 use std::ffi::CString;
 
@@ -31,7 +31,7 @@ impl Cycle {
         let c = unsafe {
             fmi2Instantiate(
                 name.as_ptr(),
-                Fmi2Type::CoSimulation,
+                FMI2_CO_SIMULATION,
                 g.as_ptr(),
                 std::ptr::null(),
                 std::ptr::null(),
@@ -40,8 +40,11 @@ impl Cycle {
             )
         };
         assert!(!c.is_null());
-        assert_eq!(fmi2EnterInitializationMode(c), Fmi2Status::Ok);
-        assert_eq!(fmi2ExitInitializationMode(c), Fmi2Status::Ok);
+        // SAFETY: the instance just made.
+        unsafe {
+            assert_eq!(fmi2EnterInitializationMode(c), Fmi2Status::Ok);
+            assert_eq!(fmi2ExitInitializationMode(c), Fmi2Status::Ok);
+        }
         let pick = |causality: Causality, ty: &str, n: usize| -> Vec<u32> {
             d.vars
                 .iter()
