@@ -136,7 +136,7 @@ def test_fig11_through_the_fmu_pair_with_train_is_the_simulators_run_bit_for_bit
     median = lambda k: sorted(e[k] for e in ours)[1]
     assert median(0) >= 400, ours
     # With all 8 IR (the two rear ones too) the Khepera learns later than
-    # with the paper's six front ones: by 80 here (README, "Figs 11-13").
+    # with the paper's six front ones: by 80 here (docs/findings.md).
     assert median(4) <= 10, ours
     operant_cli("experiment", "weights", "--all-sensors", "--wander-trials", "1")
     from conftest import ROOT

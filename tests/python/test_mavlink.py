@@ -75,8 +75,7 @@ def test_the_rover_learns_to_avoid_obstacles_through_mavlink(link_exe, tmp_path)
     # 0.56 of full scale (the simulator's Pioneer: 0.8) and eq 9's default
     # conditioned gain (15) turns it too late: with the defaults the median
     # never falls tenfold by 60. Twice the gain, a Params file as a user gives
-    # it, learns; the scale is the default's open problem (README, "One
-    # default that wanders").
+    # it, learns; the scale is the default's open problem (docs/findings.md).
     params = tmp_path / "gain.toml"
     params.write_text("conditioned_gain = 30.0\n")
     curves = []

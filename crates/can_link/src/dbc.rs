@@ -96,10 +96,11 @@ impl SignalRef {
             let byte = *data.get((p / 8) as usize)?;
             raw = raw << 1 | u64::from(byte >> (p % 8) & 1);
         }
-        let v = if self.signed && self.size < 64 && raw >> (self.size - 1) & 1 == 1 {
-            (raw as i64 - (1i64 << self.size)) as f64
-        } else if self.signed {
-            raw as i64 as f64
+        // Two's complement of `size` bits, sign-extended by shifting the
+        // sign bit to the top and back (no overflow at 63 or 64 bits).
+        let v = if self.signed {
+            let up = 64 - self.size as u32;
+            ((raw << up) as i64 >> up) as f64
         } else {
             raw as f64
         };
@@ -161,7 +162,25 @@ BO_ 1696 RANGES_A: 8 Rover
  SG_ r0 : 0|16@1+ (1,0) [0|65535] "mm" Rover
  SG_ r1 : 16|16@1+ (1,0) [0|65535] "mm" Rover
  SG_ tiny : 36|3@1- (1,0) [-4|3] "" Rover
+
+BO_ 1697 WIDE: 8 Rover
+ SG_ w63 : 0|63@1- (1,0) [0|0] "" Rover
+ SG_ w64 : 0|64@1- (1,0) [0|0] "" Rover
 "#;
+
+    #[test]
+    fn signed_signals_of_63_and_64_bits_sign_extend_without_overflow() {
+        // Found by the dbc fuzz target: a 63-bit signed signal overflowed
+        // the subtraction that sign-extended it.
+        let d = parse(DBC).unwrap();
+        let (w63, w64) = (find(&d, "WIDE.w63").unwrap(), find(&d, "WIDE.w64").unwrap());
+        assert_eq!(w63.decode(&[0xFF; 8]), Some(-1.0));
+        assert_eq!(w64.decode(&[0xFF; 8]), Some(-1.0));
+        let mut top = [0u8; 8];
+        top[7] = 0x40; // bit 62: the 63-bit signal's sign bit alone
+        assert_eq!(w63.decode(&top), Some(-(2f64.powi(62))));
+        assert_eq!(w64.decode(&top), Some(2f64.powi(62)));
+    }
 
     #[test]
     fn motorola_signals_match_the_agilex_vector() {

@@ -113,17 +113,18 @@ fn sensor_loss_stops_the_link() {
     assert_eq!(t["control_mode"], 0, "{t}");
 }
 
+/// Run with `cargo test -p can-link --test wire -- --ignored` on a machine
+/// with the vcan module; reported as ignored elsewhere, never as passed.
 #[cfg(target_os = "linux")]
 #[test]
-fn socketcan_on_vcan0_where_the_kernel_has_one() {
+#[ignore = "needs a vcan0 interface: modprobe vcan; ip link add vcan0 type vcan; ip link set vcan0 up"]
+fn socketcan_on_vcan0() {
     use can_link::bus::{BusAddress, open};
     use can_link::frame::CanFrame;
-    if !Path::new("/sys/class/net/vcan0").exists() {
-        eprintln!(
-            "SKIPPED socketcan_on_vcan0: this kernel has no vcan0 (modprobe vcan; ip link add vcan0 type vcan; ip link set vcan0 up)"
-        );
-        return;
-    }
+    assert!(
+        Path::new("/sys/class/net/vcan0").exists(),
+        "no vcan0: modprobe vcan; ip link add vcan0 type vcan; ip link set vcan0 up"
+    );
     let a: BusAddress = "socketcan:vcan0".parse().unwrap();
     let (mut tx, mut rx) = (open(&a, 500).unwrap(), open(&a, 500).unwrap());
     let f = CanFrame::new(0x111, &[0x01, 0xF4, 0xFE, 0xD4, 0, 0, 0, 0]);

@@ -117,7 +117,7 @@ pub fn save(fig: &Figure, stem: &Path) -> Result<(), String> {
     register_font();
     let size = match fig {
         Figure::Arena { .. } => (640, 640),
-        _ => (800, 500),
+        _ => SIZE,
     };
     let svg = stem.with_extension("svg");
     let svg_tmp = stem.with_extension("tmp.svg");
@@ -136,6 +136,79 @@ pub fn save(fig: &Figure, stem: &Path) -> Result<(), String> {
     }
     std::fs::rename(&png_tmp, &png).map_err(|x| format!("{}: {x}", png.display()))?;
     Ok(())
+}
+
+/// Figure size, pixels.
+const SIZE: (u32, u32) = (800, 500);
+/// The heat map's colour-scale strip, pixels.
+const SCALE_WIDTH: u32 = 120;
+/// Chart margin, pixels.
+const MARGIN: u32 = 12;
+
+/// Blue for inhibition (negative), red for excitation, white at 0; `t` in [-1, 1].
+fn diverging(t: f64) -> RGBColor {
+    let t = t.clamp(-1.0, 1.0);
+    let (r, g, b) = if t < 0.0 {
+        (1.0 + t, 1.0 + 0.6 * t, 1.0)
+    } else {
+        (1.0, 1.0 - 0.8 * t, 1.0 - 0.8 * t)
+    };
+    RGBColor((r * 255.0) as u8, (g * 255.0) as u8, (b * 255.0) as u8)
+}
+
+/// A heat map's colour scale, -m to +m, labelled.
+fn draw_scale<DB: DrawingBackend>(area: &DrawingArea<DB, Shift>, m: f64) -> DrawResult {
+    let mut chart = ChartBuilder::on(area)
+        .margin_top(44)
+        .margin_bottom(57)
+        .margin_right(8)
+        .y_label_area_size(70)
+        .build_cartesian_2d(0f64..1.0, -m..m)
+        .map_err(e)?;
+    chart
+        .configure_mesh()
+        .disable_mesh()
+        .disable_x_axis()
+        .y_desc("mean weight zm (eq 7)")
+        .y_labels(5)
+        .y_label_style(("sans-serif", 13))
+        .axis_desc_style(("sans-serif", 14))
+        .y_label_formatter(&|v| format!("{v:+.2}"))
+        .draw()
+        .map_err(e)?;
+    let steps = 64;
+    chart
+        .draw_series((0..steps).map(|k| {
+            let lo = -m + 2.0 * m * k as f64 / steps as f64;
+            let hi = -m + 2.0 * m * (k + 1) as f64 / steps as f64;
+            Rectangle::new(
+                [(0.0, lo), (1.0, hi)],
+                diverging(0.5 * (lo + hi) / m).filled(),
+            )
+        }))
+        .map_err(e)?;
+    Ok(())
+}
+
+/// Whether every value is a whole number (a count axis: integer ticks).
+fn integral(mut it: impl Iterator<Item = f64>) -> bool {
+    it.all(|v| v.fract() == 0.0)
+}
+
+/// A tick label: on a count axis whole numbers with no decimal point (ticks
+/// between them left blank); elsewhere up to three decimals, trailing zeros cut.
+pub fn tick_label(v: f64, count: bool) -> String {
+    if count {
+        if (v - v.round()).abs() < 1e-9 {
+            format!("{}", v.round())
+        } else {
+            String::new()
+        }
+    } else {
+        let s = format!("{v:.3}");
+        let s = s.trim_end_matches('0').trim_end_matches('.');
+        if s == "-0" { "0".into() } else { s.to_string() }
+    }
 }
 
 fn bounds(it: impl Iterator<Item = f64>) -> (f64, f64) {
@@ -175,8 +248,12 @@ fn draw<DB: DrawingBackend>(fig: &Figure, root: &DrawingArea<DB, Shift>) -> Draw
                         .flat_map(|b| b.points.iter().flat_map(|p| [p.1, p.2])),
                 )
                 .chain(hlines.iter().map(|h| h.0));
-            let (x0, x1) = bounds(xs);
-            let (y0, y1) = bounds(ys);
+            let xs: Vec<f64> = xs.collect();
+            let ys: Vec<f64> = ys.collect();
+            let x_count = integral(xs.iter().copied());
+            let y_count = integral(ys.iter().copied());
+            let (x0, x1) = bounds(xs.into_iter());
+            let (y0, y1) = bounds(ys.into_iter());
             let pad = 0.05 * (y1 - y0);
             let mut chart = ChartBuilder::on(root)
                 .caption(title, ("sans-serif", 20))
@@ -189,6 +266,8 @@ fn draw<DB: DrawingBackend>(fig: &Figure, root: &DrawingArea<DB, Shift>) -> Draw
                 .configure_mesh()
                 .x_desc(x_label)
                 .y_desc(y_label)
+                .x_label_formatter(&|v| tick_label(*v, x_count))
+                .y_label_formatter(&|v| tick_label(*v, y_count))
                 .light_line_style(WHITE.mix(0.0))
                 .draw()
                 .map_err(e)?;
@@ -259,13 +338,20 @@ fn draw<DB: DrawingBackend>(fig: &Figure, root: &DrawingArea<DB, Shift>) -> Draw
                 .iter()
                 .flatten()
                 .fold(1e-12f64, |a, v| a.max(v.abs()));
+            // The map on the left, its colour scale in a strip on the right.
+            let (w, _) = root.dim_in_pixel();
+            let (map, scale) = root.split_horizontally(w.saturating_sub(SCALE_WIDTH));
             let (nc, nr) = (cols as i32, rows as i32);
-            let mut chart = ChartBuilder::on(root)
-                .caption(format!("{title} (|max| {m:.2})"), ("sans-serif", 20))
-                .margin(12)
-                .x_label_area_size(40)
+            // A segmented range 0..n has n + 1 segments; 0..n-1 has exactly n.
+            let mut chart = ChartBuilder::on(&map)
+                .caption(title, ("sans-serif", 20))
+                .margin(MARGIN)
+                .x_label_area_size(45)
                 .y_label_area_size(70)
-                .build_cartesian_2d((0..nc).into_segmented(), (0..nr).into_segmented())
+                .build_cartesian_2d(
+                    (0..(nc - 1).max(0)).into_segmented(),
+                    (0..(nr - 1).max(0)).into_segmented(),
+                )
                 .map_err(e)?;
             let tick = |ticks: &[String], v: &SegmentValue<i32>| match v {
                 SegmentValue::CenterOf(k) => ticks.get(*k as usize).cloned().unwrap_or_default(),
@@ -276,33 +362,26 @@ fn draw<DB: DrawingBackend>(fig: &Figure, root: &DrawingArea<DB, Shift>) -> Draw
                 .disable_mesh()
                 .x_desc(x_label)
                 .y_desc(y_label)
-                .x_labels(cols + 1)
-                .y_labels(rows + 1)
+                .x_labels(cols)
+                .y_labels(rows)
                 .x_label_formatter(&|v| tick(x_ticks, v))
                 .y_label_formatter(&|v| tick(y_ticks, v))
                 .draw()
                 .map_err(e)?;
             let cells = values.iter().enumerate().flat_map(|(r, row)| {
                 row.iter().enumerate().map(move |(c, &v)| {
-                    let t = (v / m).clamp(-1.0, 1.0);
-                    // Inhibition (negative) in blue, excitation in red, 0 white.
-                    let (rr, gg, bb) = if t < 0.0 {
-                        (1.0 + t, 1.0 + 0.6 * t, 1.0)
-                    } else {
-                        (1.0, 1.0 - 0.8 * t, 1.0 - 0.8 * t)
-                    };
-                    let col = RGBColor((rr * 255.0) as u8, (gg * 255.0) as u8, (bb * 255.0) as u8);
                     let (c, r) = (c as i32, r as i32);
                     Rectangle::new(
                         [
                             (SegmentValue::Exact(c), SegmentValue::Exact(r)),
                             (SegmentValue::Exact(c + 1), SegmentValue::Exact(r + 1)),
                         ],
-                        col.filled(),
+                        diverging(v / m).filled(),
                     )
                 })
             });
             chart.draw_series(cells).map_err(e)?;
+            draw_scale(&scale, m)?;
         }
         Figure::Arena {
             title,
@@ -390,4 +469,71 @@ fn draw<DB: DrawingBackend>(fig: &Figure, root: &DrawingArea<DB, Shift>) -> Draw
         }
     }
     Ok(())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn count_axes_tick_whole_numbers_and_others_trim_zeros() {
+        assert!(integral([0.0, 10.0, 80.0].into_iter()));
+        assert!(!integral([0.0, 2.5].into_iter()));
+        assert_eq!(tick_label(10.0, true), "10");
+        assert_eq!(tick_label(2.5, true), "", "no half ticks on a count axis");
+        assert_eq!(tick_label(0.25, false), "0.25");
+        assert_eq!(tick_label(-0.0001, false), "0");
+        assert_eq!(tick_label(3.0, false), "3");
+    }
+
+    #[test]
+    fn the_diverging_scale_is_white_at_zero_blue_below_red_above() {
+        assert_eq!(diverging(0.0), RGBColor(255, 255, 255));
+        let (b, r) = (diverging(-1.0), diverging(1.0));
+        assert!(b.2 == 255 && b.0 < 50, "{b:?}");
+        assert!(r.0 == 255 && r.2 < 60, "{r:?}");
+        assert_eq!(diverging(-5.0), diverging(-1.0), "clamped");
+    }
+
+    #[test]
+    fn a_heat_map_has_one_column_and_row_per_value_and_no_extra() {
+        let fig = Figure::Heatmap {
+            title: "t".into(),
+            x_label: "x".into(),
+            y_label: "y".into(),
+            values: vec![vec![-1.0, 0.5, 1.0], vec![0.0, -0.5, 0.25]],
+            x_ticks: vec!["a".into(), "b".into(), "c".into()],
+            y_ticks: vec!["p".into(), "q".into()],
+        };
+        let dir = tempfile::tempdir().unwrap();
+        save(&fig, &dir.path().join("h")).unwrap();
+        let svg = std::fs::read_to_string(dir.path().join("h.svg")).unwrap();
+        // The cells fill the map exactly: the last column ends at the plot
+        // area's right edge and the top row at its top, so no empty column
+        // or row is left over (the old map's bug).
+        let cells: Vec<(f64, f64, f64, f64)> = svg
+            .match_indices("<rect ")
+            .filter_map(|(i, _)| {
+                let tag = &svg[i..i + svg[i..].find("/>")?];
+                let num = |k: &str| -> Option<f64> {
+                    let s = &tag[tag.find(&format!(" {k}=\""))? + k.len() + 3..];
+                    s[..s.find('"')?].parse().ok()
+                };
+                Some((num("x")?, num("y")?, num("width")?, num("height")?))
+            })
+            .filter(|c| c.2 > 100.0 && c.2 < 400.0)
+            .collect();
+        assert_eq!(cells.len(), 6, "2 x 3 cells: {cells:?}");
+        let right = cells.iter().map(|c| c.0 + c.2).fold(0.0, f64::max);
+        let top = cells.iter().map(|c| c.1).fold(f64::INFINITY, f64::min);
+        let plot_right = (SIZE.0 - SCALE_WIDTH - MARGIN) as f64;
+        assert!(
+            (right - plot_right).abs() <= 2.0,
+            "cells end at {right}, the plot at {plot_right}"
+        );
+        assert!(
+            top <= (MARGIN + 40) as f64,
+            "the top row starts under the caption: {top}"
+        );
+    }
 }

@@ -58,7 +58,7 @@ pub struct Report {
     pub name: String,
     /// Heading in the report.
     pub title: String,
-    /// The experiment's JSON (documented in the README).
+    /// The experiment's JSON (documented in docs/cli.md).
     pub json: serde_json::Value,
     /// Data files beside the JSON (CSV tables, saved controllers): (file name, contents).
     pub data: Vec<(String, String)>,

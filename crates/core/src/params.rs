@@ -134,7 +134,7 @@ pub struct Params {
     /// course and a near one turns it, so the trained robot wanders; with the
     /// printed flat Gaussian any fear picks the least-inhibited node, an outer
     /// one, and it turns in place (Fig 13: 0.11 of a Braitenberg avoider's
-    /// cells against 1.05; README, "One default").
+    /// cells against 1.05; docs/findings.md).
     pub sigma_desired: f64,
     /// Gain of eq 9's conditioned component (sum_i x2_i zm_ij) against the
     /// excitatory Gaussian's height 1; 1 is eq 9 as printed. Default 15: the

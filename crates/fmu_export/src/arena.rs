@@ -354,10 +354,17 @@ impl Model for ArenaModel {
         {
             return Err("saved state is for another body".into());
         }
+        // A world is checked and its body-derived parts derived again, so
+        // that a damaged state is refused here, not met as a panic mid-step.
+        let world = s
+            .world
+            .map(operant_sim::World::restored)
+            .transpose()
+            .map_err(|e| e.to_string())?;
         self.scenario = s.scenario;
         self.seed = s.seed;
         self.wheels = s.wheels;
-        self.world = s.world;
+        self.world = world;
         self.frame = s.frame;
         self.collided = s.collided;
         self.light_increase = s.light_increase;

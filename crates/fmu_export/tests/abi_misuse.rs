@@ -297,3 +297,67 @@ fn a_step_that_would_run_for_hours_is_refused_at_once() {
         fmi2FreeInstance(c);
     }
 }
+
+#[test]
+fn a_damaged_arena_state_is_refused_or_repaired_never_a_panic_mid_step() {
+    let _one = SERIAL.lock().unwrap_or_else(|e| e.into_inner());
+    let (_, g) = operant_fmu::descriptions()
+        .iter()
+        .find(|(d, _)| d.header.model_identifier == "OperantArenaKhepera")
+        .expect("the Khepera arena");
+    let g = CString::new(g.as_str()).unwrap();
+    // SAFETY: valid strings; the instance just made; buffers of the sizes given.
+    unsafe {
+        let c = fmi2Instantiate(
+            c"arena".as_ptr(),
+            FMI2_CO_SIMULATION,
+            g.as_ptr(),
+            std::ptr::null(),
+            std::ptr::null(),
+            0,
+            0,
+        );
+        assert_eq!(fmi2EnterInitializationMode(c), Fmi2Status::Ok);
+        assert_eq!(fmi2ExitInitializationMode(c), Fmi2Status::Ok);
+        let mut s: Fmi2FmuState = std::ptr::null_mut();
+        assert_eq!(fmi2GetFMUstate(c, &mut s), Fmi2Status::Ok);
+        let mut n = 0usize;
+        assert_eq!(fmi2SerializedFMUstateSize(c, s, &mut n), Fmi2Status::Ok);
+        let mut bytes = vec![0u8; n];
+        assert_eq!(
+            fmi2SerializeFMUstate(c, s, bytes.as_mut_ptr() as *mut Fmi2Byte, n),
+            Fmi2Status::Ok
+        );
+        let (time, model) = bytes.split_at(8);
+        let edit = |f: &dyn Fn(&mut serde_json::Value)| -> Vec<u8> {
+            let mut v: serde_json::Value = serde_json::from_slice(model).unwrap();
+            f(&mut v);
+            let mut b = time.to_vec();
+            b.extend(serde_json::to_vec(&v).unwrap());
+            b
+        };
+        // Found by the fmi_deserialize fuzz target: one sensor axis too few
+        // was accepted, and the next doStep indexed past it (a panic, so
+        // fmi2Fatal). The axes are now derived again from the body.
+        let short = edit(&|v| {
+            v["world"]["prox_axes"].as_array_mut().unwrap().pop();
+        });
+        let mut t: Fmi2FmuState = std::ptr::null_mut();
+        assert_eq!(
+            fmi2DeSerializeFMUstate(c, short.as_ptr() as *const Fmi2Byte, short.len(), &mut t),
+            Fmi2Status::Ok
+        );
+        assert_eq!(fmi2SetFMUstate(c, t), Fmi2Status::Ok);
+        assert_eq!(fmi2DoStep(c, 0.0, 0.1, 1), Fmi2Status::Ok);
+        // A body that cannot be (a negative time step) is refused.
+        let bad = edit(&|v| v["world"]["body"]["dt"] = serde_json::json!(-0.01));
+        let mut u: Fmi2FmuState = std::ptr::null_mut();
+        assert_eq!(
+            fmi2DeSerializeFMUstate(c, bad.as_ptr() as *const Fmi2Byte, bad.len(), &mut u),
+            Fmi2Status::Error
+        );
+        assert!(u.is_null());
+        assert_eq!(fmi2DoStep(c, 0.1, 0.1, 1), Fmi2Status::Ok, "still stepping");
+        fmi2FreeInstance(c);
+    }
+}

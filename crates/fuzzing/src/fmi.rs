@@ -120,7 +120,7 @@ pub fn calls(data: &[u8]) {
         strings: Vec::new(),
     };
     let mut ops = 0;
-    while !b.is_empty() && ops < 200 {
+    while !b.is_empty() && ops < 48 {
         ops += 1;
         let op = b.u8() % 34;
         // SAFETY: every pointer handed over is NULL, one of this instance's

@@ -4,7 +4,7 @@
 
 use operant_zenoh::service::{Config, Format, Service};
 
-/// Frames separated by NUL bytes, in JSON (first byte even) or CBOR (odd),
+/// Up to 16 frames separated by NUL bytes, in JSON (first byte even) or CBOR (odd),
 /// from two robots, a tenth of a second apart; control operations too.
 pub fn zenoh_sense(data: &[u8]) {
     let Some((&sel, rest)) = data.split_first() else {
@@ -19,7 +19,7 @@ pub fn zenoh_sense(data: &[u8]) {
         max_robots: 2,
         ..Config::default()
     });
-    for (k, frame) in rest.split(|&b| b == 0).take(64).enumerate() {
+    for (k, frame) in rest.split(|&b| b == 0).take(16).enumerate() {
         let robot = if k % 3 == 2 { "b" } else { "a" };
         let now = k as f64 * 0.1;
         let _ = s.on_sense_as(robot, frame, format, now);

@@ -1,6 +1,8 @@
-//! Every committed corpus entry (`fuzz/corpus/<target>/`) and every seed,
-//! replayed through the fuzz targets' entry points on stable Rust: a crash
-//! the fuzzer found and we fixed stays fixed, without nightly.
+//! Every committed corpus entry (`fuzz/corpus/<target>/`), every input that
+//! once crashed a target (`fuzz/regressions/<target>/`, kept apart so that
+//! minimising a corpus never drops one) and every seed, replayed through the
+//! fuzz targets' entry points on stable Rust: a crash the fuzzer found and
+//! we fixed stays fixed, without nightly.
 
 use std::path::Path;
 
@@ -26,22 +28,29 @@ fn every_target_has_a_corpus_and_a_fuzz_binary() {
 
 #[test]
 fn every_corpus_entry_and_seed_replays_without_a_crash() {
-    let root = Path::new(env!("CARGO_MANIFEST_DIR")).join("../../fuzz/corpus");
-    let mut total = 0;
+    let fuzz = Path::new(env!("CARGO_MANIFEST_DIR")).join("../../fuzz");
+    let (mut total, mut regressions) = (0, 0);
     for (name, run) in operant_fuzzing::TARGETS {
         for s in operant_fuzzing::seeds::seeds(name) {
             run(&s);
         }
-        let Ok(dir) = std::fs::read_dir(root.join(name)) else {
-            continue;
-        };
-        let mut files: Vec<_> = dir.map(|e| e.expect("entry").path()).collect();
-        files.sort();
-        for f in files {
-            let data = std::fs::read(&f).expect("corpus file");
-            run(&data);
-            total += 1;
+        for kind in ["corpus", "regressions"] {
+            let Ok(dir) = std::fs::read_dir(fuzz.join(kind).join(name)) else {
+                continue;
+            };
+            let mut files: Vec<_> = dir.map(|e| e.expect("entry").path()).collect();
+            files.sort();
+            for f in files {
+                let data = std::fs::read(&f).unwrap_or_else(|e| panic!("{}: {e}", f.display()));
+                run(&data);
+                total += 1;
+                regressions += usize::from(kind == "regressions");
+            }
         }
     }
-    assert!(total > 0, "no corpus entries replayed");
+    assert!(total > 1000, "corpus entries replayed: {total}");
+    assert!(
+        regressions >= 4,
+        "the crashes found so far are kept: {regressions}"
+    );
 }

@@ -376,7 +376,8 @@ fn cycles(
                     }
                 };
                 let ucs = free && c.collision_ucs.unwrap_or(frame.collision && !last_seen);
-                s.training_collisions += u64::from(ucs);
+                // With learning off a UCS teaches nothing: not a training collision.
+                s.training_collisions += u64::from(ucs && s.learning);
                 last_seen = frame.collision;
                 match unstuck.as_mut() {
                     // Getting unstuck is a behaviour: a stall or a touch runs

@@ -38,8 +38,13 @@ pub use robot::{Pose, Reading, Robot, WireCounters};
 /// Print the summary, write `--summary`, and give the exit code: the one
 /// ending every link binary shares.
 pub fn finish(s: &stats::Summary, args: &LinkArgs) -> i32 {
+    let learned = if s.learning {
+        format!("{} learned from", s.training_collisions)
+    } else {
+        "learning off".to_string()
+    };
     eprintln!(
-        "{}: {} after {} cycles (period mean {:.1} ms, p99 {:.1} ms; {} collision cycles, {} onsets, {} learned from)",
+        "{}: {} after {} cycles (period mean {:.1} ms, p99 {:.1} ms; {} collision cycles, {} onsets, {learned})",
         s.link,
         s.cause,
         s.cycles,
@@ -47,7 +52,6 @@ pub fn finish(s: &stats::Summary, args: &LinkArgs) -> i32 {
         s.period.p99 * 1e3,
         s.collision_cycles,
         s.collision_events,
-        s.training_collisions
     );
     if let Some(p) = &args.summary {
         let text = serde_json::to_vec_pretty(s).unwrap_or_default();

@@ -202,6 +202,22 @@ fn weights_are_saved_on_exit_and_loaded_at_start_and_a_bad_file_is_refused() {
     assert_eq!(s.exit_code, 0);
     let second = operant_store::load(&w).unwrap();
     assert_eq!(second.state.zm_fear, first.state.zm_fear);
+    // Collisions with learning off are counted as events, not as learned from.
+    let mut r = Scripted {
+        hit_every: 7,
+        ..Scripted::default()
+    };
+    let off = run(
+        &mut r,
+        &args(&["--free-run", "--steps", "50", "--learn", "off"]),
+        &D,
+        &Signals::none(),
+    );
+    assert!(off.collision_events > 0, "{off:?}");
+    assert_eq!(
+        off.training_collisions, 0,
+        "nothing learned with learning off"
+    );
     // A file that is not a controller: refused, exit 2, and left as it was.
     std::fs::write(&w, b"not json").unwrap();
     let mut r = Scripted::default();

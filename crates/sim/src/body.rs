@@ -142,7 +142,7 @@ impl Body {
         Self::from_toml(include_str!("../../../bodies/epuck.toml")).expect("built-in body")
     }
 
-    fn validate(&self) -> Result<(), crate::Error> {
+    pub(crate) fn validate(&self) -> Result<(), crate::Error> {
         let bad = |m: String| Err(crate::Error::Invalid(format!("body {}: {m}", self.name)));
         if !(self.radius > 0.0
             && self.wheel_base > 0.0

@@ -18,8 +18,7 @@ pub fn diagonal_steps(body: &Body, scenario: &Scenario) -> usize {
 /// time" (section 5). Circling on one node for long, a robot meets obstacles
 /// with the outer side of its turn and learns Fig 12's pattern reversed
 /// (measured on the Pioneer with the diagonal crossing: summed Fig 12
-/// contrast positive in 6 of 60 trials; with 1 s, 60 of 60; README, "What
-/// made Fig 12 appear").
+/// contrast positive in 6 of 60 trials; with 1 s, 60 of 60; docs/findings.md).
 pub const NODE_TIME_S: f64 = 1.0;
 
 /// `NODE_TIME_S` in control periods of `body`.

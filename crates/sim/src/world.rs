@@ -65,25 +65,11 @@ impl World {
     pub fn new(body: Body, scenario: &Scenario, seed: u64) -> Self {
         let (segments, circles) = scenario.shapes();
         let light_pos = scenario.lights.iter().map(|l| V2::new(l.x, l.y)).collect();
-        let (range_m, beam_deg) = match &body.range {
-            RangeModel::Ir {
-                table, beam_deg, ..
-            } => (table.last().map_or(0.0, |r| r[0]) / 1000.0, *beam_deg),
-            RangeModel::Sonar {
-                max_mm, beam_deg, ..
-            } => (max_mm / 1000.0, *beam_deg),
-        };
-        let offset = body
-            .proximity
-            .iter()
-            .map(|p| p.x.hypot(p.y))
-            .fold(body.radius, f64::max);
-        let half = 0.5 * beam_deg.to_radians();
         let (near_segments, near_circles) = (
             Vec::with_capacity(segments.len()),
             Vec::with_capacity(circles.len()),
         );
-        let (prox_axes, light_axes) = (axes(&body.proximity), axes(&body.light_sensors));
+        let (reach, beam, prox_axes, light_axes) = derived(&body);
         let mut w = Self {
             body,
             segments,
@@ -98,15 +84,39 @@ impl World {
             rng: Rng::new(seed),
             near_segments,
             near_circles,
-            reach: offset + range_m,
+            reach,
             gathered_at: V2::new(f64::NAN, f64::NAN),
-            beam: (half.cos(), half.sin()),
+            beam,
             prox_axes,
             light_axes,
             outline: Vec::new(),
         };
         w.random_start();
         w
+    }
+
+    /// A world read back from a saved state, checked, with everything it
+    /// derives from its body derived again: a state edited or damaged on the
+    /// way is refused, or cannot leave the sensors and their axes out of step.
+    pub fn restored(mut self) -> Result<Self, crate::Error> {
+        self.body.validate()?;
+        let bad = |m: &str| Err(crate::Error::Invalid(format!("saved world: {m}")));
+        let finite = |p: &Pose2| p.x.is_finite() && p.y.is_finite() && p.theta.is_finite();
+        if !(finite(&self.pose) && finite(&self.odometry) && self.time.is_finite()) {
+            return bad("pose, odometry and time must be finite");
+        }
+        if !(self.width.is_finite()
+            && self.height.is_finite()
+            && self.width > 0.0
+            && self.height > 0.0)
+        {
+            return bad("the arena's width and height must be positive");
+        }
+        if self.light_pos.len() != self.lights.len() {
+            return bad("one position per light");
+        }
+        (self.reach, self.beam, self.prox_axes, self.light_axes) = derived(&self.body);
+        Ok(self)
     }
 
     /// Put the robot at a random pose with at least one body radius of clearance.
@@ -490,6 +500,31 @@ pub fn ir_reading(table: &[[f64; 2]], d_mm: f64) -> f64 {
 }
 
 /// Unit axes of sensor poses in the body frame.
+/// What a world derives from its body: the range sensors' reach from the
+/// centre, the beam's half-angle cos and sin, each sensor's axis.
+fn derived(body: &Body) -> (f64, (f64, f64), Vec<V2>, Vec<V2>) {
+    let (range_m, beam_deg) = match &body.range {
+        RangeModel::Ir {
+            table, beam_deg, ..
+        } => (table.last().map_or(0.0, |r| r[0]) / 1000.0, *beam_deg),
+        RangeModel::Sonar {
+            max_mm, beam_deg, ..
+        } => (max_mm / 1000.0, *beam_deg),
+    };
+    let offset = body
+        .proximity
+        .iter()
+        .map(|p| p.x.hypot(p.y))
+        .fold(body.radius, f64::max);
+    let half = 0.5 * beam_deg.to_radians();
+    (
+        offset + range_m,
+        (half.cos(), half.sin()),
+        axes(&body.proximity),
+        axes(&body.light_sensors),
+    )
+}
+
 fn axes(poses: &[crate::body::Pose]) -> Vec<V2> {
     poses
         .iter()

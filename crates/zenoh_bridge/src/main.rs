@@ -183,7 +183,7 @@ fn run(cli: Cli) -> Result<(), String> {
             let mut c = Client::open(&o, &robot)?;
             // The explore order, each node executed until the arena's
             // diagonal is crossed: with the light CSs in the layout, the
-            // brief order learns worse (README, "The light-noise reward").
+            // brief order learns worse (docs/findings.md, "The light-noise reward").
             let config = operant_sim::training::protocol(&b, seed);
             let mut sim = SimRobot::new(b, &sc, seed, config);
             let r = evaluate_train_evaluate(&mut c, &mut sim, train, eval);

@@ -142,7 +142,15 @@ pub fn run(ctx: &Ctx, robot: Robot) -> Report {
         ),
     ];
     let name = format!("weights_{}", robot.name());
-    let x_ticks: Vec<String> = (0..n).map(|j| j.to_string()).collect();
+    // Each node by the turn it commands (eq 10), so the map reads as Fig 12.
+    let x_ticks: Vec<String> = (0..n)
+        .map(|j| {
+            format!(
+                "{:+.0}",
+                fresh.geometry().eq10_angular_velocity(j).to_degrees()
+            )
+        })
+        .collect();
     let y_ticks: Vec<String> = headings.iter().map(|h| format!("{h:+.0} deg")).collect();
     let rows = mean.iter().enumerate().flat_map(|(i, row)| {
         let h = headings[i];
@@ -188,7 +196,7 @@ pub fn run(ctx: &Ctx, robot: Robot) -> Report {
                 stem: name.clone(),
                 figure: Figure::Heatmap {
                     title: format!("Fig 12: mean fear-map weights, {} trials", trials.len()),
-                    x_label: "angular-map node (0 = fastest right turn)".into(),
+                    x_label: "angular-map node: the turn it commands (deg/s, eq 10; negative = right)".into(),
                     y_label: "proximity CS".into(),
                     values: mean.clone(),
                     x_ticks,
