@@ -197,7 +197,7 @@ fn integral(mut it: impl Iterator<Item = f64>) -> bool {
 
 /// A tick label: on a count axis whole numbers with no decimal point (ticks
 /// between them left blank); elsewhere up to three decimals, trailing zeros cut.
-pub fn tick_label(v: f64, count: bool) -> String {
+fn tick_label(v: f64, count: bool) -> String {
     if count {
         if (v - v.round()).abs() < 1e-9 {
             format!("{}", v.round())

@@ -121,6 +121,7 @@ impl States {
     }
 
     /// How many live states there are.
+    #[cfg(test)]
     pub fn live(&self) -> usize {
         self.live.len()
     }

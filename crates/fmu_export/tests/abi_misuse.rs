@@ -16,11 +16,11 @@ static SERIAL: Mutex<()> = Mutex::new(());
 
 const ID: &str = "OperantControllerKhepera";
 
-fn guid() -> CString {
+fn guid(id: &str) -> CString {
     let (_, g) = operant_fmu::descriptions()
         .iter()
-        .find(|(d, _)| d.header.model_identifier == ID)
-        .unwrap();
+        .find(|(d, _)| d.header.model_identifier == id)
+        .expect("a model of this library");
     CString::new(g.as_str()).unwrap()
 }
 
@@ -32,14 +32,18 @@ fn vr(name: &str) -> u32 {
     d.vars.iter().position(|v| v.name == name).unwrap() as u32
 }
 
-/// An initialised instance.
+/// An initialised instance of the Khepera controller.
 fn instance() -> Fmi2Component {
-    let name = c"misuse";
-    let g = guid();
+    instance_of(ID)
+}
+
+/// An initialised instance of model `id`.
+fn instance_of(id: &str) -> Fmi2Component {
+    let g = guid(id);
     // SAFETY: valid strings; no callbacks.
     unsafe {
         let c = fmi2Instantiate(
-            name.as_ptr(),
+            c"misuse".as_ptr(),
             FMI2_CO_SIMULATION,
             g.as_ptr(),
             std::ptr::null(),
@@ -245,7 +249,7 @@ fn freed_and_foreign_components_and_a_bad_fmu_type_are_refused() {
         assert_eq!(fmi2Reset(foreign), Fmi2Status::Error);
         fmi2FreeInstance(foreign);
         assert_eq!(junk, [0u8; 256]);
-        let g = guid();
+        let g = guid(ID);
         for bad in [FMI2_MODEL_EXCHANGE, 2, -1, i32::MAX] {
             let c = fmi2Instantiate(
                 c"x".as_ptr(),
@@ -267,25 +271,9 @@ fn freed_and_foreign_components_and_a_bad_fmu_type_are_refused() {
 #[test]
 fn a_step_that_would_run_for_hours_is_refused_at_once() {
     let _one = SERIAL.lock().unwrap_or_else(|e| e.into_inner());
-    let (_, g) = operant_fmu::descriptions()
-        .iter()
-        .find(|(d, _)| d.header.model_identifier.starts_with("OperantArena"))
-        .expect("an arena model");
-    let g = CString::new(g.as_str()).unwrap();
-    // SAFETY: valid strings; the instance just made.
+    let c = instance_of("OperantArenaKhepera");
+    // SAFETY: the instance just made.
     unsafe {
-        let c = fmi2Instantiate(
-            c"arena".as_ptr(),
-            FMI2_CO_SIMULATION,
-            g.as_ptr(),
-            std::ptr::null(),
-            std::ptr::null(),
-            0,
-            0,
-        );
-        assert!(!c.is_null());
-        assert_eq!(fmi2EnterInitializationMode(c), Fmi2Status::Ok);
-        assert_eq!(fmi2ExitInitializationMode(c), Fmi2Status::Ok);
         let t0 = std::time::Instant::now();
         // Found by the fmi_calls fuzz target: 10^9 s was 10^11 physics steps.
         assert_eq!(fmi2DoStep(c, 0.0, 1e9, 1), Fmi2Status::Error);
@@ -301,24 +289,9 @@ fn a_step_that_would_run_for_hours_is_refused_at_once() {
 #[test]
 fn a_damaged_arena_state_is_refused_or_repaired_never_a_panic_mid_step() {
     let _one = SERIAL.lock().unwrap_or_else(|e| e.into_inner());
-    let (_, g) = operant_fmu::descriptions()
-        .iter()
-        .find(|(d, _)| d.header.model_identifier == "OperantArenaKhepera")
-        .expect("the Khepera arena");
-    let g = CString::new(g.as_str()).unwrap();
-    // SAFETY: valid strings; the instance just made; buffers of the sizes given.
+    let c = instance_of("OperantArenaKhepera");
+    // SAFETY: the instance just made; buffers of the sizes given.
     unsafe {
-        let c = fmi2Instantiate(
-            c"arena".as_ptr(),
-            FMI2_CO_SIMULATION,
-            g.as_ptr(),
-            std::ptr::null(),
-            std::ptr::null(),
-            0,
-            0,
-        );
-        assert_eq!(fmi2EnterInitializationMode(c), Fmi2Status::Ok);
-        assert_eq!(fmi2ExitInitializationMode(c), Fmi2Status::Ok);
         let mut s: Fmi2FmuState = std::ptr::null_mut();
         assert_eq!(fmi2GetFMUstate(c, &mut s), Fmi2Status::Ok);
         let mut n = 0usize;
