@@ -1,5 +1,5 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="2.0" modelName="OperantArenaPioneer" guid="{6c2a0d35-46ec-1ade-fdd9-342b98b4e3e7}" description="A differential-drive robot in a 2D arena (operant-sim): wheel speeds in, raw sensor readings, collision and pose out" generationTool="operant-fmu 0.1.0" variableNamingConvention="structured" numberOfEventIndicators="0">
+<fmiModelDescription fmiVersion="2.0" modelName="OperantArenaPioneer" guid="{1bba6fbd-9938-2946-25be-5e58b56ee1d5}" description="A differential-drive robot in a 2D arena (operant-sim): wheel speeds in, raw sensor readings, collision and pose out" generationTool="operant-fmu 0.1.0" variableNamingConvention="structured" numberOfEventIndicators="0">
   <CoSimulation modelIdentifier="OperantArenaPioneer" canHandleVariableCommunicationStepSize="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" canNotUseMemoryManagementFunctions="true" canBeInstantiatedOnlyOncePerProcess="false" providesDirectionalDerivative="false"/>
   <UnitDefinitions>
     <Unit name="m"/>
@@ -15,10 +15,10 @@
   </LogCategories>
   <DefaultExperiment startTime="0" stopTime="100" stepSize="0.1"/>
   <ModelVariables>
-    <ScalarVariable name="scenario" valueReference="0" causality="parameter" variability="fixed" description="a built-in scenario&apos;s name, or a TOML file in the FMU&apos;s resources">
+    <ScalarVariable name="scenario" valueReference="0" causality="parameter" variability="fixed" description="A built-in scenario&apos;s name, or a TOML file in the FMU&apos;s resources.">
       <String start="pioneer_lab"/>
     </ScalarVariable>
-    <ScalarVariable name="seed" valueReference="1" causality="parameter" variability="fixed" description="seed of the start pose, sensor noise and slip">
+    <ScalarVariable name="seed" valueReference="1" causality="parameter" variability="fixed" description="Seed of the start pose, sensor noise and slip. Dimensionless (any integer).">
       <Integer start="1" min="0"/>
     </ScalarVariable>
     <ScalarVariable name="wheel_left" valueReference="2" causality="input" variability="continuous" description="left wheel speed">

@@ -5,11 +5,11 @@ import math
 
 import numpy as np
 import pytest
-from fmpy import simulate_fmu
+from fmpy import read_model_description, simulate_fmu
 from fmpy.fmi1 import FMICallException
 from fmpy.validation import validate_fmu
 
-from conftest import MODELS
+from conftest import MODELS, ROOT
 from fmu_util import Slave, names
 
 KHEPERA_CTL = "OperantControllerKhepera.fmu"
@@ -20,6 +20,53 @@ SENSORS = names("proximity", 8) + names("light", 8)
 @pytest.mark.parametrize("model", MODELS)
 def test_fmpy_validation_finds_no_problem(dist, model):
     assert validate_fmu(str(dist / f"{model}.fmu")) == []
+
+
+def _schema_docs():
+    """Params' doc comments as schemas/params.schema.json has them, by dotted name."""
+    root = json.loads((ROOT / "schemas" / "params.schema.json").read_text())
+    out = {}
+
+    def walk(prefix, node):
+        for k, p in node.get("properties", {}).items():
+            ref = p.get("$ref", "").removeprefix("#/$defs/")
+            if ref and "properties" in root["$defs"].get(ref, {}):
+                walk(f"{prefix}{k}.", root["$defs"][ref])
+            else:
+                out[prefix + k] = " ".join(p.get("description", "").split())
+
+    walk("", root)
+    return out
+
+
+@pytest.mark.parametrize("model", MODELS)
+def test_every_parameter_has_a_distinct_description_and_a_unit_or_says_dimensionless(dist, model):
+    md = read_model_description(str(dist / f"{model}.fmu"))
+    declared = {u.name for u in md.unitDefinitions}
+    params = [v for v in md.modelVariables if v.causality == "parameter"]
+    assert params, "the model has parameters"
+    texts = [v.description for v in params]
+    assert all(t and len(t) > 10 for t in texts), [v.name for v in params if not v.description]
+    assert len(set(texts)) == len(texts), "two parameters share a description"
+    for v in params:
+        assert "see the crate docs" not in v.description, v.name
+        if v.type in ("Real", "Integer"):
+            assert v.unit or "Dimensionless" in v.description, f"{v.name}: no unit, not said dimensionless"
+        if v.unit:
+            assert v.unit in declared, f"{v.name}: unit {v.unit} not in UnitDefinitions"
+    if model.startswith("OperantController"):
+        docs = _schema_docs()
+        core = [v for v in params if v.name in docs]
+        assert len(core) > 30, "Params' fields are parameters"
+        for v in core:
+            # The same text as the schema, less its "Unit: U." sentence.
+            expected = docs[v.name].replace("[`", "`").replace("`]", "`")
+            if v.unit:
+                expected = expected.removesuffix(f" Unit: {v.unit}.")
+            assert v.description == expected, v.name
+        units = {v.name: v.unit for v in params}
+        assert units["w_m"] == "rad/s" and units["target_gain"] == "1/s"
+        assert units["training.node_time"] == "s"
 
 
 def _signals(pulses):

@@ -2,16 +2,16 @@
 //! virtual AgileX behind an SLCAN adapter (`can-link simulate`).
 
 use can_link::bus::{self, BusAddress};
+use can_link::dbc;
 use can_link::profile::{Agilex, DbcDrive, Odrive, Profile};
 use can_link::rover::{CanRover, Config, Source};
 use can_link::virtual_rover::VirtualAgilex;
-use can_link::{dbc, serve};
 use clap::{Parser, Subcommand};
-use operant_link::{Defaults, LinkArgs, LinkError, Signals, serving, transport};
-use serialport::SerialPort as _;
+use operant_link::simulate::{self, SimArgs as SimCommon};
+use operant_link::{Defaults, LinkArgs, LinkError, Signals, serving};
 use std::path::PathBuf;
 use std::process::ExitCode;
-use std::time::{Duration, Instant};
+use std::time::Duration;
 
 #[derive(Parser)]
 #[command(
@@ -88,29 +88,13 @@ struct Cli {
 #[derive(Subcommand)]
 enum Sub {
     /// A virtual AgileX behind an SLCAN adapter, backed by the simulator.
-    Simulate(SimArgs),
+    Simulate(Simulate),
 }
 
 #[derive(clap::Args)]
-struct SimArgs {
-    /// Serve on a new pty (printed as `pty PATH`).
-    #[arg(long, conflicts_with = "tcp")]
-    pty: bool,
-    /// Serve on TCP: PORT or HOST:PORT (printed as `tcp HOST:PORT`).
-    #[arg(long)]
-    tcp: Option<String>,
-    /// Each 0x111 advances one 100 ms period (deterministic; for tests).
-    #[arg(long)]
-    lockstep: bool,
-    /// Scenario: a built-in name or a TOML file.
-    #[arg(long, default_value = "pioneer_lab")]
-    scenario: String,
-    /// Seed of the start pose and the noise.
-    #[arg(long, default_value_t = 1)]
-    seed: u64,
-    /// Write the ground truth as JSON on exit.
-    #[arg(long)]
-    stats: Option<PathBuf>,
+struct Simulate {
+    #[command(flatten)]
+    common: SimCommon,
     /// Fault: raise the e-stop after N motion commands.
     #[arg(long)]
     fault_estop_after: Option<u64>,
@@ -158,7 +142,7 @@ fn drive(cli: &Cli) -> Result<i32, LinkError> {
                 .collect::<Result<Vec<_>, _>>()?,
         ),
         Some(robot) => {
-            let o = operant_zenoh_options(&cli.link);
+            let o = cli.link.zenoh_options();
             let mut src = operant_link::sense_source::SenseSource::open(&o, robot)?;
             let first = src
                 .latest(Duration::from_secs(5))
@@ -224,44 +208,13 @@ fn drive(cli: &Cli) -> Result<i32, LinkError> {
     Ok(operant_link::finish(&summary, &cli.link))
 }
 
-fn operant_zenoh_options(l: &LinkArgs) -> operant_zenoh::net::Options {
-    operant_zenoh::net::Options {
-        prefix: l.zenoh_prefix.clone(),
-        config_file: l.zenoh_config.clone(),
-        listen: l.zenoh_listen.clone(),
-        connect: l.zenoh_connect.clone(),
-        ..Default::default()
-    }
-}
-
-fn simulate(s: &SimArgs) -> Result<(), String> {
-    let scenario = operant_sim::Scenario::named(&s.scenario)?;
-    let mut rover = VirtualAgilex::new(&scenario, s.seed, s.lockstep, s.fault_estop_after);
-    let signals = Signals::install().map_err(|e| e.to_string())?;
-    let stop = || signals.raised();
-    let epoch = Instant::now();
-    let result = if let Some(t) = &s.tcp {
-        serving::serve_tcp("can-link simulate", t, false, &|| {}, &stop, &mut |p| {
-            serve::session(p, &mut rover, epoch, &stop)
-        })
-    } else if s.pty {
-        let (master, slave) = serialport::TTYPort::pair().map_err(|e| format!("pty: {e}"))?;
-        serving::say(&format!("pty {}", slave.name().unwrap_or_default()));
-        let mut p = transport::from_serial(Box::new(master), "pty");
-        let r = serve::session(p.as_mut(), &mut rover, epoch, &stop).map_err(|e| e.to_string());
-        drop(slave);
-        r
-    } else {
-        Err("give --pty or --tcp PORT".into())
-    };
-    let t = &rover.truth;
-    eprintln!(
-        "can-link simulate: {} steps, {} in contact, {} motion commands, control mode {}",
-        t.steps, t.contact_steps, t.motion_commands, t.control_mode
-    );
-    if let Some(p) = &s.stats {
-        let text = serde_json::to_vec_pretty(&rover.truth).map_err(|e| e.to_string())?;
-        operant_store::write_atomic(p, &text)?;
-    }
-    result
+fn simulate(s: &Simulate) -> Result<(), String> {
+    let c = &s.common;
+    let mut rover = VirtualAgilex::open(
+        c.scenario_or("pioneer_lab"),
+        c.seed,
+        c.lockstep,
+        s.fault_estop_after,
+    )?;
+    simulate::serve("can-link", c, None, &mut rover)
 }

@@ -47,3 +47,23 @@ pub fn session(
         }
     }
 }
+
+impl operant_link::simulate::VirtualRobot for VirtualAgilex {
+    fn session(
+        &mut self,
+        port: &mut dyn Port,
+        epoch: Instant,
+        stop: &dyn Fn() -> bool,
+    ) -> Result<(), LinkError> {
+        session(port, self, epoch, stop)
+    }
+
+    fn truth(&self) -> (String, serde_json::Value) {
+        let t = &self.truth;
+        let line = format!(
+            "{} steps, {} in contact, {} motion commands, control mode {}",
+            t.steps, t.contact_steps, t.motion_commands, t.control_mode
+        );
+        (line, serde_json::to_value(t).unwrap_or_default())
+    }
+}

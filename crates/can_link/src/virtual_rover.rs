@@ -53,6 +53,21 @@ pub struct VirtualAgilex {
 }
 
 impl VirtualAgilex {
+    /// The rover in the scenario named `scenario` (built in, or a TOML file).
+    pub fn open(
+        scenario: &str,
+        seed: u64,
+        lockstep: bool,
+        estop_after: Option<u64>,
+    ) -> Result<Self, String> {
+        Ok(Self::new(
+            &Scenario::named(scenario)?,
+            seed,
+            lockstep,
+            estop_after,
+        ))
+    }
+
     /// A rover in `scenario` from `seed`; an e-stop after `estop_after` motion commands.
     pub fn new(scenario: &Scenario, seed: u64, lockstep: bool, estop_after: Option<u64>) -> Self {
         Self {

@@ -76,26 +76,37 @@ pub enum DriveDecay {
 #[serde(default, deny_unknown_fields)]
 pub struct HungerParams {
     /// Tonic arousal of both food-dipole channels.
+    /// Dimensionless.
     pub food_tonic: f64,
     /// Phasic input to the food dipole's on-channel while eating.
+    /// Dimensionless.
     pub eat_rate: f64,
     /// Transmitter recovery rate of the food dipole (per time unit).
+    /// Dimensionless (a rate per dipole time unit).
     pub food_recovery: f64,
     /// Transmitter depletion rate of the food dipole (times S^2).
+    /// Dimensionless (a rate per dipole time unit).
     pub food_depletion: f64,
     /// Tonic arousal of both hunger-dipole channels.
+    /// Dimensionless.
     pub hunger_tonic: f64,
     /// Constant need added to the hunger on-channel: hunger returns when fullness fades.
+    /// Dimensionless.
     pub hunger_need: f64,
     /// Gain from the food dipole's rebound (satiety) to the hunger off-channel.
+    /// Dimensionless.
     pub satiety_gain: f64,
     /// Transmitter recovery rate of the hunger dipole.
+    /// Dimensionless (a rate per dipole time unit).
     pub hunger_recovery: f64,
     /// Transmitter depletion rate of the hunger dipole (times S).
+    /// Dimensionless (a rate per dipole time unit).
     pub hunger_depletion: f64,
     /// Normalised brightness (0..1) of the brightest light CS at which food is present.
+    /// Dimensionless.
     pub food_level: f64,
     /// Time units per controller step for the dipoles' Euler integration.
+    /// Dimensionless.
     pub dt: f64,
 }
 
@@ -124,9 +135,11 @@ impl Default for HungerParams {
 pub struct Params {
     /// N, nodes in the angular-velocity map (Fig 3). The paper used 11; the
     /// prototype needed few nodes (7) for the map to turn the robot at all.
+    /// Dimensionless (a count).
     pub nodes: usize,
     /// sigma of the map's Gaussian (eq 8), in nodes. Prototype: 20, broad
     /// against the node spacing, so that the learned inhibition picks the node.
+    /// Dimensionless (node spacings).
     pub sigma: f64,
     /// sigma of eq 9's excitatory component alone (eq 8 centred on the desired
     /// node n_d), in nodes; 0 uses `sigma`, as printed. The default 2 (with
@@ -135,42 +148,53 @@ pub struct Params {
     /// printed flat Gaussian any fear picks the least-inhibited node, an outer
     /// one, and it turns in place (Fig 13: 0.11 of a Braitenberg avoider's
     /// cells against 1.05; docs/findings.md).
+    /// Dimensionless (node spacings).
     pub sigma_desired: f64,
     /// Gain of eq 9's conditioned component (sum_i x2_i zm_ij) against the
     /// excitatory Gaussian's height 1; 1 is eq 9 as printed. Default 15: the
     /// sweep's best for the Khepera and the Pioneer (20 trials each); Enki's
     /// e-puck, whose IR reads a twentieth of full scale 3 cm out, wants 20-30.
+    /// Dimensionless.
     pub conditioned_gain: f64,
     /// a_w, slope of the map's sigmoid (eqs 6, 10).
+    /// Dimensionless.
     pub a_w: f64,
     /// w_m, the maximum angular velocity constant (eqs 6, 10), rad/s. The outer
     /// node turns at w_m / (2 a_w); prototype: 8 rad/s.
+    /// Unit: rad/s.
     pub w_m: f64,
     /// A, the shunting constant of sensory STM: x_i = I_i / (A + sum_j I_j).
     /// A = 0 is eq 1 as printed, which is scale-invariant (a faint far obstacle
     /// gives the same pattern as a near one); A > 0 lets x grow with proximity.
     /// Inputs are normalised to 0..1 by each CS's full scale, so A is
     /// dimensionless. Prototype: 1000 for 0..1023 readings, about 1.0 here.
+    /// Dimensionless.
     pub a: f64,
     /// T_y, the drive threshold (eq 2). Prototype: 0.02.
+    /// Dimensionless.
     pub t_y: f64,
     /// Gamma, the threshold of each proximity CS node's output signal,
     /// [x1 - Gamma]+ (Grossberg's threshold-linear signal function), applied
     /// after eq 1 and before everything that reads x1; 0 (the default) is eq 1
     /// as printed. Sensor noise stays below it, so grown drive weights (eq 5)
     /// cannot fire fear on noise alone.
+    /// Dimensionless.
     pub cs_threshold: f64,
     /// L, decay of CS-to-drive weights per step (eq 5).
+    /// Dimensionless.
     pub l: f64,
     /// When L acts (eq 5).
     pub drive_decay: DriveDecay,
     /// P, learning rate of CS-to-drive weights (eq 5).
+    /// Dimensionless.
     pub p: f64,
     /// M, learning rate of polyvalent-cell-to-map weights (eqs 7, 11); at most 1
     /// so that the weights stay in [-1, 0] and [0, 1]. Sweep: 0.2 (0.5 learns
     /// as fast with a weaker Fig 12 pattern; 0.1 is slower).
+    /// Dimensionless.
     pub m: f64,
     /// Reward UCS: a rise of summed normalised light input above this in one step.
+    /// Dimensionless.
     pub reward_threshold: f64,
     /// The reward UCS also needs the summed light input (eq 1 over the light
     /// CSs) at or above this: a rise in the dark is sensor noise. 0 drops the
@@ -180,6 +204,7 @@ pub struct Params {
     /// (the default), none. With the brief protocol in every door, the 8 + 8
     /// Khepera link learns by 80 training collisions only with it (median
     /// collision steps per 500: 0 of 5 trials at most 10 without, 4 with).
+    /// Dimensionless.
     pub reward_floor: f64,
     /// Gain from the target angle (rad) to the desired angular velocity alpha (rad/s):
     /// "the angular velocity is proportional to the angle between the robot's
@@ -187,10 +212,12 @@ pub struct Params {
     /// the learned avoidance deviates the robot around obstacles (section 5's
     /// goals: 19 of 20 reached in the cluttered arena, 16 at 0.5, 14 at 0.75,
     /// 12 at 1). Training is unaffected: a node's target angle scales with it.
+    /// Unit: 1/s.
     pub target_gain: f64,
     /// Decay of the STM trace of x1 (0 gives eq 1 exactly). With d > 0 the
     /// network uses x~(t) = d x~(t-1) + (1-d) x1(t), so that the pattern just
     /// before a collision is what the UCS meets.
+    /// Dimensionless (a factor per step).
     pub stm_trace: f64,
     /// Where the trace is used. Default `Learning`: the drives and the map act
     /// on the present x1, so fear ends as soon as the obstacle is out of view

@@ -57,27 +57,35 @@ pub struct TrainingConfig {
     /// speed) rather than only desired (its target angle, the map steering).
     pub executed: bool,
     /// How long one node stays on without a collision, s: "a brief time".
+    /// Unit: s.
     pub node_time: f64,
     /// The get-free manoeuvre.
     pub manoeuvre: Manoeuvre,
     /// Sensed: time backing on after the contact has cleared, s.
+    /// Unit: s.
     pub back_margin: f64,
     /// Sensed: the longest backing, s.
+    /// Unit: s.
     pub back_max: f64,
     /// Blind: time backing, s.
+    /// Unit: s.
     pub back_time: f64,
     /// Wheel speed turning in place, in cruise speeds (at most the wheels'
     /// `max_speed`).
+    /// Dimensionless (cruise speeds).
     pub turn_speed: f64,
     /// Sensed: the proximity CSs that face backwards (indices into the
     /// frame's `proximity`), if the robot has any. The network never needs
     /// them; only the manoeuvre does, to stop backing into something.
+    /// Dimensionless (indices).
     pub rear: Vec<usize>,
     /// Sensed: a rear CS whose input (eq 1's I, 0 to 1) rises by more than
     /// this above its value when backing began stops the backing.
+    /// Dimensionless.
     pub near_rise: f64,
     /// Training collisions after which training is over and the controller
     /// drives on its own (the "evaluation" phase); 0: train on.
+    /// Dimensionless (a count).
     pub collisions: u64,
     /// Once training is over (`Phase::Done`, or a trainer made by
     /// [`Trainer::driving`]), a contact (a stall or a touch) runs the get-free
@@ -85,6 +93,7 @@ pub struct TrainingConfig {
     /// behaviour, not only a training step. Off: the controller alone drives.
     pub unstuck: bool,
     /// Seed of the fresh headings.
+    /// Dimensionless (any integer).
     pub seed: u64,
 }
 

@@ -46,14 +46,14 @@ fn table(b: &Body, default_scenario: &str) -> (Vec<Var>, Idx) {
     v.push(Var::parameter(
         "scenario",
         Value::String(default_scenario.into()),
-        "a built-in scenario's name, or a TOML file in the FMU's resources",
+        "A built-in scenario's name, or a TOML file in the FMU's resources.",
     ));
     let seed = v.len();
     v.push(
         Var::parameter(
             "seed",
             Value::Integer(1),
-            "seed of the start pose, sensor noise and slip",
+            "Seed of the start pose, sensor noise and slip. Dimensionless (any integer).",
         )
         .range(Some(0.0), None),
     );

@@ -12,6 +12,7 @@ use operant_core::{
 };
 use operant_sim::Body;
 use serde::{Deserialize, Serialize};
+use std::collections::BTreeMap;
 use std::path::Path;
 use std::sync::OnceLock;
 
@@ -131,6 +132,18 @@ pub fn training_defaults(body_name: &str) -> TrainingConfig {
     operant_sim::training::protocol(&body(body_name), 1)
 }
 
+/// `var` with the description and unit its field's doc comment gives.
+fn documented(var: Var, docs: &BTreeMap<String, crate::docs::Doc>) -> Var {
+    match docs.get(&var.name) {
+        Some(d) => Var {
+            description: d.text.clone(),
+            unit: d.unit,
+            ..var
+        },
+        None => var,
+    }
+}
+
 /// Where each group of variables starts in the table.
 #[derive(Debug, Clone, Copy)]
 struct Layout {
@@ -165,9 +178,10 @@ fn table(body_name: &str) -> &'static (Vec<Var>, Layout, SensorLayout, Wheels) {
 fn build_table(body_name: &str) -> (Vec<Var>, Layout, SensorLayout, Wheels) {
     let b = body(body_name);
     let (layout, wheels) = b.layout();
+    let docs = crate::docs::params();
     let mut v: Vec<Var> = param_values(&Params::default())
         .into_iter()
-        .map(|(n, s)| Var::parameter(&n, s, "operant_core::Params field (see the crate docs)"))
+        .map(|(n, s)| documented(Var::parameter(&n, s, ""), &docs))
         .collect();
     let params = v.len();
     v.push(
@@ -179,15 +193,14 @@ fn build_table(body_name: &str) -> (Vec<Var>, Layout, SensorLayout, Wheels) {
         .tunable(),
     );
     let training = v.len();
+    let docs = crate::docs::training();
     for (n, val) in training_values(&training_defaults(body_name)) {
-        v.push(
-            Var::parameter(
-                &n,
-                val,
-                "section 5's training protocol (operant_core::TrainingConfig field), used while `train` is true",
-            )
-            .tunable(),
+        let var = documented(Var::parameter(&n, val, ""), &docs);
+        let description = format!(
+            "Training (section 5, while `train` is true): {}",
+            var.description
         );
+        v.push(Var { description, ..var }.tunable());
     }
     let proximity = v.len();
     for (i, pol) in layout.proximity.iter().enumerate() {

@@ -42,6 +42,7 @@
 pub mod abi;
 pub mod arena;
 pub mod controller;
+pub mod docs;
 pub mod instance;
 pub mod model;
 pub mod states;

@@ -1,5 +1,10 @@
 //! Time each target on its seeds (release): where an exec's time goes.
+//! With `TARGET DIR`: time every input in DIR through TARGET, slowest last.
 fn main() {
+    let args: Vec<String> = std::env::args().skip(1).collect();
+    if let [target, dir] = &args[..] {
+        return corpus(target, dir);
+    }
     for (name, f) in operant_fuzzing::TARGETS {
         for (i, s) in operant_fuzzing::seeds::seeds(name).iter().enumerate() {
             let t = std::time::Instant::now();
@@ -56,5 +61,27 @@ fn main() {
     );
 }
 
-#[allow(dead_code)]
-fn unused() {}
+/// Each input of `dir` through `target`: the total and the ten slowest.
+fn corpus(target: &str, dir: &str) {
+    let mut times: Vec<(f64, String)> = std::fs::read_dir(dir)
+        .expect("a corpus folder")
+        .map(|e| {
+            let path = e.expect("an entry").path();
+            let data = std::fs::read(&path).expect("a readable input");
+            let t = std::time::Instant::now();
+            operant_fuzzing::run(target, &data);
+            (t.elapsed().as_secs_f64() * 1e6, path.display().to_string())
+        })
+        .collect();
+    times.sort_by(|a, b| a.0.total_cmp(&b.0));
+    let total: f64 = times.iter().map(|t| t.0).sum();
+    for (us, path) in times.iter().rev().take(10).rev() {
+        println!("{us:10.1} us  {path}");
+    }
+    println!(
+        "{} inputs, {:.1} us mean, {:.1} us median",
+        times.len(),
+        total / times.len().max(1) as f64,
+        times.get(times.len() / 2).map_or(0.0, |t| t.0)
+    );
+}

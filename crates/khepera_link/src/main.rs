@@ -5,12 +5,11 @@ use clap::{Parser, Subcommand};
 use khepera_link::robot::{Config, Khepera};
 use khepera_link::serve::{self, Faults};
 use khepera_link::virtual_robot::VirtualKhepera;
-use operant_link::transport::{self, Serial};
-use operant_link::{Defaults, LinkArgs, LinkError, Signals, serving};
-use serialport::SerialPort as _;
-use std::path::PathBuf;
+use operant_link::simulate::{self, SimArgs as SimCommon};
+use operant_link::transport::Serial;
+use operant_link::{Defaults, LinkArgs, LinkError, serving};
 use std::process::ExitCode;
-use std::time::{Duration, Instant};
+use std::time::Duration;
 
 #[derive(Parser)]
 #[command(
@@ -57,33 +56,16 @@ struct Cli {
 #[derive(Subcommand)]
 enum Sub {
     /// A virtual Khepera II that speaks the protocol, backed by the simulator.
-    Simulate(SimArgs),
+    Simulate(Simulate),
 }
 
 #[derive(clap::Args)]
-struct SimArgs {
-    /// Serve on a new pty (its path is printed as `pty PATH`).
-    #[arg(long, conflicts_with = "tcp")]
-    pty: bool,
-    /// Serve on TCP: PORT (on 127.0.0.1) or HOST:PORT; printed as `tcp HOST:PORT`.
-    #[arg(long)]
-    tcp: Option<String>,
+struct Simulate {
+    #[command(flatten)]
+    common: SimCommon,
     /// Emulated line rate, baud (0: none).
     #[arg(long, default_value_t = 9600)]
     baud: u32,
-    /// Each D command advances the world one period (deterministic; for tests),
-    /// instead of the world running in real time.
-    #[arg(long)]
-    lockstep: bool,
-    /// Scenario: a built-in name or a TOML file.
-    #[arg(long, default_value = "khepera_cluttered")]
-    scenario: String,
-    /// Seed of the start pose and the noise.
-    #[arg(long, default_value_t = 1)]
-    seed: u64,
-    /// Write the ground truth (steps, contact steps, last command) as JSON on exit.
-    #[arg(long)]
-    stats: Option<PathBuf>,
     /// Fault: stop answering after N commands.
     #[arg(long)]
     fault_mute_after: Option<u64>,
@@ -153,9 +135,9 @@ fn drive(cli: &Cli) -> Result<i32, LinkError> {
     Ok(operant_link::finish(&summary, &cli.link))
 }
 
-fn simulate(s: &SimArgs) -> Result<(), String> {
-    let scenario = operant_sim::Scenario::named(&s.scenario)?;
-    let mut robot = VirtualKhepera::new(&scenario, s.seed, s.lockstep);
+fn simulate(s: &Simulate) -> Result<(), String> {
+    let c = &s.common;
+    let robot = VirtualKhepera::open(c.scenario_or("khepera_cluttered"), c.seed, c.lockstep)?;
     let opts = serve::Options {
         baud: s.baud,
         faults: Faults {
@@ -164,53 +146,6 @@ fn simulate(s: &SimArgs) -> Result<(), String> {
             echo: s.fault_echo,
         },
     };
-    let signals = Signals::install().map_err(|e| e.to_string())?;
-    let stop = || signals.raised();
-    let epoch = Instant::now();
-    let robot_start = robot.truth.start_pose;
-    let result = if let Some(t) = &s.tcp {
-        serving::serve_tcp(
-            "khepera-link simulate",
-            t,
-            false,
-            &|| print_start(&robot_start),
-            &stop,
-            &mut |p| serve::session(p, &mut robot, &opts, epoch, &stop),
-        )
-    } else if s.pty {
-        let (master, slave) = serialport::TTYPort::pair().map_err(|e| format!("pty: {e}"))?;
-        let name = slave.name().unwrap_or_default();
-        serving::say(&format!("pty {name}"));
-        print_start(&robot_start);
-        let mut p = transport::from_serial(Box::new(master), "pty");
-        // The slave stays open here so the master never reads end-of-file
-        // between clients.
-        let r =
-            serve::session(p.as_mut(), &mut robot, &opts, epoch, &stop).map_err(|e| e.to_string());
-        drop(slave);
-        r
-    } else {
-        Err("give --pty or --tcp PORT".into())
-    };
-    eprintln!(
-        "khepera-link simulate: {} steps, {} in contact, {} commands, {} malformed; last command {:?}",
-        robot.truth.steps,
-        robot.truth.contact_steps,
-        robot.truth.commands,
-        robot.truth.malformed,
-        robot.truth.last_command
-    );
-    if let Some(p) = &s.stats {
-        let text = serde_json::to_vec_pretty(&robot.truth).map_err(|e| e.to_string())?;
-        operant_store::write_atomic(p, &text)?;
-    }
-    result
-}
-
-/// The second line a test or a user reads: where the odometry's origin is.
-fn print_start(start: &[f64; 3]) {
-    let [x, y, th] = *start;
-    serving::say(&format!(
-        "start {x:.4} {y:.4} {th:.4} (true pose, m m rad: the odometry's origin)"
-    ));
+    let mut served = serve::Served { robot, opts };
+    simulate::serve("khepera-link", c, None, &mut served)
 }

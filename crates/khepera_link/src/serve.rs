@@ -110,3 +110,39 @@ pub fn session(
         }
     }
 }
+
+/// A virtual Khepera served with its options: `khepera-link simulate`.
+pub struct Served {
+    /// The robot.
+    pub robot: VirtualKhepera,
+    /// The line rate and the faults.
+    pub opts: Options,
+}
+
+impl operant_link::simulate::VirtualRobot for Served {
+    fn session(
+        &mut self,
+        port: &mut dyn Port,
+        epoch: Instant,
+        stop: &dyn Fn() -> bool,
+    ) -> Result<(), LinkError> {
+        session(port, &mut self.robot, &self.opts, epoch, stop)
+    }
+
+    /// The second line a test or a user reads: where the odometry's origin is.
+    fn greeting(&self) -> Vec<String> {
+        let [x, y, th] = self.robot.truth.start_pose;
+        vec![format!(
+            "start {x:.4} {y:.4} {th:.4} (true pose, m m rad: the odometry's origin)"
+        )]
+    }
+
+    fn truth(&self) -> (String, serde_json::Value) {
+        let t = &self.robot.truth;
+        let line = format!(
+            "{} steps, {} in contact, {} commands, {} malformed; last command {:?}",
+            t.steps, t.contact_steps, t.commands, t.malformed, t.last_command
+        );
+        (line, serde_json::to_value(t).unwrap_or_default())
+    }
+}

@@ -50,6 +50,11 @@ pub struct VirtualKhepera {
 pub const MAX_SPEED: i32 = 127;
 
 impl VirtualKhepera {
+    /// The robot in the scenario named `scenario` (built in, or a TOML file).
+    pub fn open(scenario: &str, seed: u64, lockstep: bool) -> Result<Self, String> {
+        Ok(Self::new(&Scenario::named(scenario)?, seed, lockstep))
+    }
+
     /// A Khepera II in `scenario` at a start pose drawn from `seed`.
     pub fn new(scenario: &Scenario, seed: u64, lockstep: bool) -> Self {
         let world = World::new(Body::khepera().all_sensors(), scenario, seed);

@@ -180,13 +180,7 @@ pub fn brain(robot: &dyn Robot, args: &LinkArgs) -> Result<Brain, LinkError> {
                 None => Params::default(),
             };
             let (layout, wheels) = robot.layout();
-            let o = operant_zenoh::net::Options {
-                prefix: args.zenoh_prefix.clone(),
-                config_file: args.zenoh_config.clone(),
-                listen: args.zenoh_listen.clone(),
-                connect: args.zenoh_connect.clone(),
-                ..Default::default()
-            };
+            let o = args.zenoh_options();
             let r = crate::remote::Remote::open(
                 &o,
                 &args.robot_id,

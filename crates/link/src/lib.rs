@@ -25,6 +25,7 @@ mod robot;
 #[cfg(feature = "zenoh")]
 pub mod sense_source;
 pub mod serving;
+pub mod simulate;
 pub mod stats;
 pub mod testing;
 pub mod transport;

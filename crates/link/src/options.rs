@@ -90,6 +90,17 @@ impl LinkArgs {
     pub fn behaviour(&self) -> Result<Behaviour, String> {
         self.behaviour.join(" ").parse()
     }
+
+    /// The zenoh session the `--zenoh-*` flags describe.
+    #[cfg(feature = "zenoh")]
+    pub fn zenoh_options(&self) -> operant_zenoh_wire::Options {
+        operant_zenoh_wire::Options {
+            prefix: self.zenoh_prefix.clone(),
+            config_file: self.zenoh_config.clone(),
+            listen: self.zenoh_listen.clone(),
+            connect: self.zenoh_connect.clone(),
+        }
+    }
 }
 
 /// `100ms`, `0.1s`, `2s`, `0`.

@@ -1,4 +1,5 @@
-//! The controller in an operant-zenoh service: frames go out on
+//! The controller in an operant-zenoh service (spoken to through
+//! operant-zenoh-wire's client): frames go out on
 //! `<prefix>/<robot>/sense` (the first declares the layout), commands come
 //! back on `<prefix>/<robot>/cmd`, matched by `seq`; learning is switched
 //! through the `control` queryable.
@@ -6,9 +7,8 @@
 use crate::LinkError;
 use crate::brain::{Command, TrainSpec, Trained};
 use operant_core::{SensorFrame, SensorLayout, Wheels};
-use operant_zenoh::messages::{LayoutDecl, Sense, TrainRequest};
-use operant_zenoh::net::Options;
-use operant_zenoh::robot::Client;
+use operant_zenoh_wire::messages::{Cmd, LayoutDecl, Sense, TrainRequest};
+use operant_zenoh_wire::{Client, Options};
 
 /// A connection to the service for one robot.
 pub struct Remote {
@@ -46,7 +46,7 @@ impl Remote {
         })
     }
 
-    fn exchange(&mut self, mut sense: Sense) -> Result<operant_zenoh::messages::Cmd, LinkError> {
+    fn exchange(&mut self, mut sense: Sense) -> Result<Cmd, LinkError> {
         self.time += 1.0;
         sense.time = self.time;
         sense.layout = self.declare.take();
@@ -60,9 +60,9 @@ impl Remote {
     pub(crate) fn step(&mut self, f: &SensorFrame) -> Result<Command, LinkError> {
         let c = self.exchange(Sense::from_frame(f))?;
         Ok(Command {
-            left: c.wheel_left,
-            right: c.wheel_right,
-            omega: c.omega,
+            left: c.command.wheel_left,
+            right: c.command.wheel_right,
+            omega: c.command.omega,
             collision_ucs: None,
         })
     }
@@ -98,9 +98,9 @@ impl Remote {
         let training_collision = now.0 > before.0;
         Ok(Trained {
             cmd: Command {
-                left: c.wheel_left,
-                right: c.wheel_right,
-                omega: c.omega,
+                left: c.command.wheel_left,
+                right: c.command.wheel_right,
+                omega: c.command.omega,
                 collision_ucs: Some(training_collision),
             },
             phase: t.phase,

@@ -1,14 +1,12 @@
 //! Range sensors from zenoh: the latest frame on `<prefix>/<robot>/sense`
-//! (operant-zenoh's `Sense`, JSON or CBOR as its encoding says), for robots
+//! (the wire's `Sense`, JSON or CBOR as its encoding says), for robots
 //! whose sensors live on another computer or bus (a CAN rover's lidar node).
 //! The frame's `proximity` values are the CSs, in the units the link's
 //! layout expects.
 
 use crate::LinkError;
-use operant_zenoh::keys::Keys;
-use operant_zenoh::messages::Sense;
-use operant_zenoh::net::{Options, zenoh_config};
-use operant_zenoh::service::Format;
+use operant_zenoh_wire::messages::Sense;
+use operant_zenoh_wire::{Format, Keys, Options, zenoh_config};
 use std::time::{Duration, Instant};
 use zenoh::Wait;
 use zenoh::handlers::FifoChannelHandler;
@@ -65,12 +63,7 @@ impl SenseSource {
                 }
             };
             let Some(s) = sample else { return newest };
-            let format = if s.encoding().to_string().contains("cbor") {
-                Format::Cbor
-            } else {
-                Format::Json
-            };
-            match format.decode::<Sense>(&s.payload().to_bytes()) {
+            match Format::of(s.encoding()).decode::<Sense>(&s.payload().to_bytes()) {
                 Ok(f) => newest = Some(f),
                 Err(_) => self.malformed += 1,
             }

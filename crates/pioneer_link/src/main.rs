@@ -2,15 +2,14 @@
 //! virtual Pioneer 1 (`pioneer-link simulate --tcp PORT`).
 
 use clap::{Parser, Subcommand};
+use operant_link::simulate::{self, SimArgs as SimCommon};
 use operant_link::transport::Serial;
-use operant_link::{Defaults, LinkArgs, LinkError, Signals, serving};
+use operant_link::{Defaults, LinkArgs, LinkError, serving};
 use pioneer_link::robot::{Config, DriveMode, Pioneer};
 use pioneer_link::robot_type::RobotType;
 use pioneer_link::serve::{self, Faults};
 use pioneer_link::virtual_robot::VirtualPioneer;
-use std::path::PathBuf;
 use std::process::ExitCode;
-use std::time::Instant;
 
 #[derive(Parser)]
 #[command(
@@ -56,27 +55,13 @@ struct Cli {
 #[derive(Subcommand)]
 enum Sub {
     /// A virtual Pioneer 1 (the server side of the protocol) backed by the simulator.
-    Simulate(SimArgs),
+    Simulate(Simulate),
 }
 
 #[derive(clap::Args)]
-struct SimArgs {
-    /// TCP: PORT (on 127.0.0.1) or HOST:PORT; 0 picks a free port. Printed as `tcp HOST:PORT`.
-    #[arg(long, default_value = "8101")]
-    tcp: String,
-    /// Each VEL2 or RVEL advances the world one 100 ms period and a SIP follows
-    /// (deterministic; for tests), instead of real time.
-    #[arg(long)]
-    lockstep: bool,
-    /// Scenario: a built-in name or a TOML file.
-    #[arg(long, default_value = "pioneer_lab")]
-    scenario: String,
-    /// Seed of the start pose and the noise.
-    #[arg(long, default_value_t = 1)]
-    seed: u64,
-    /// Write the ground truth as JSON on exit.
-    #[arg(long)]
-    stats: Option<PathBuf>,
+struct Simulate {
+    #[command(flatten)]
+    common: SimCommon,
     /// Fault: close the connection after N commands.
     #[arg(long)]
     fault_drop_after: Option<u64>,
@@ -86,9 +71,6 @@ struct SimArgs {
     /// Fault: stay open between clients, as a robot whose client died.
     #[arg(long)]
     fault_stay_open: bool,
-    /// Serve one client, then exit.
-    #[arg(long)]
-    once: bool,
 }
 
 const DEFAULTS: Defaults = Defaults::pioneer_sized("pioneer-link");
@@ -145,33 +127,15 @@ fn drive(cli: &Cli) -> Result<i32, LinkError> {
     Ok(operant_link::finish(&summary, &cli.link))
 }
 
-fn simulate(s: &SimArgs) -> Result<(), String> {
-    let scenario = operant_sim::Scenario::named(&s.scenario)?;
-    let mut robot = VirtualPioneer::new(&scenario, s.seed, s.lockstep);
+fn simulate(s: &Simulate) -> Result<(), String> {
+    let c = &s.common;
+    let robot = VirtualPioneer::open(c.scenario_or("pioneer_lab"), c.seed, c.lockstep)?;
     let faults = Faults {
         drop_after: s.fault_drop_after,
         bad_checksum_every: s.fault_bad_checksum_every,
         stay_open: s.fault_stay_open,
     };
-    let signals = Signals::install().map_err(|e| e.to_string())?;
-    let stop = || signals.raised();
-    let epoch = Instant::now();
-    let result = serving::serve_tcp(
-        "pioneer-link simulate",
-        &s.tcp,
-        s.once,
-        &|| {},
-        &stop,
-        &mut |p| serve::session(p, &mut robot, &faults, epoch, &stop),
-    );
-    let t = &robot.truth;
-    eprintln!(
-        "pioneer-link simulate: {} steps, {} in contact, {} commands, {} malformed, {} connections; last command {}",
-        t.steps, t.contact_steps, t.commands, t.malformed, t.connections, t.last_command
-    );
-    if let Some(p) = &s.stats {
-        let text = serde_json::to_vec_pretty(&robot.truth).map_err(|e| e.to_string())?;
-        operant_store::write_atomic(p, &text)?;
-    }
-    result
+    let mut served = serve::Served { robot, faults };
+    // TCP on AMRISim's port unless told otherwise.
+    simulate::serve("pioneer-link", c, Some("8101"), &mut served)
 }

@@ -91,3 +91,31 @@ fn send(
     out.clear();
     r
 }
+
+/// A virtual Pioneer served with its faults: `pioneer-link simulate`.
+pub struct Served {
+    /// The robot.
+    pub robot: VirtualPioneer,
+    /// The faults.
+    pub faults: Faults,
+}
+
+impl operant_link::simulate::VirtualRobot for Served {
+    fn session(
+        &mut self,
+        port: &mut dyn Port,
+        epoch: Instant,
+        stop: &dyn Fn() -> bool,
+    ) -> Result<(), LinkError> {
+        session(port, &mut self.robot, &self.faults, epoch, stop)
+    }
+
+    fn truth(&self) -> (String, serde_json::Value) {
+        let t = &self.robot.truth;
+        let line = format!(
+            "{} steps, {} in contact, {} commands, {} malformed, {} connections; last command {}",
+            t.steps, t.contact_steps, t.commands, t.malformed, t.connections, t.last_command
+        );
+        (line, serde_json::to_value(t).unwrap_or_default())
+    }
+}

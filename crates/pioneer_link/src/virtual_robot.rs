@@ -96,6 +96,11 @@ pub fn name(cmd: u8) -> &'static str {
 }
 
 impl VirtualPioneer {
+    /// The robot in the scenario named `scenario` (built in, or a TOML file).
+    pub fn open(scenario: &str, seed: u64, lockstep: bool) -> Result<Self, String> {
+        Ok(Self::new(&Scenario::named(scenario)?, seed, lockstep))
+    }
+
     /// A Pioneer 1 in `scenario` at a start pose drawn from `seed`.
     pub fn new(scenario: &Scenario, seed: u64, lockstep: bool) -> Self {
         let mut v = Self {

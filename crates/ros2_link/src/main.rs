@@ -269,8 +269,7 @@ fn drive(cli: &Cli) -> Result<i32, LinkError> {
 }
 
 fn simulate(s: &SimArgs) -> Result<(), String> {
-    let scenario = operant_sim::Scenario::named(&s.scenario)?;
-    let mut robot = VirtualRobot::new(&scenario, s.seed, Laser::default());
+    let mut robot = VirtualRobot::open(&s.scenario, s.seed, Laser::default())?;
     let signals = Signals::install().map_err(|e| e.to_string())?;
     let mut served = Served::open(
         &s.ros.net(s.router.as_deref()),

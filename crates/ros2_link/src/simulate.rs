@@ -81,6 +81,11 @@ pub struct VirtualRobot {
 }
 
 impl VirtualRobot {
+    /// The robot in the scenario named `scenario` (built in, or a TOML file).
+    pub fn open(scenario: &str, seed: u64, laser: Laser) -> Result<Self, String> {
+        Ok(Self::new(&Scenario::named(scenario)?, seed, laser))
+    }
+
     /// The robot in `scenario` from `seed`.
     pub fn new(scenario: &Scenario, seed: u64, laser: Laser) -> Self {
         Self {

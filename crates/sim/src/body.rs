@@ -2,6 +2,7 @@
 //! `bodies/*.toml`. Each preset file cites its sources.
 
 use serde::{Deserialize, Serialize};
+use std::sync::OnceLock;
 
 /// Where a sensor sits on the body and where it looks.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
@@ -104,6 +105,12 @@ pub struct Body {
     pub slip: f64,
 }
 
+/// A body file compiled in, parsed once per process: parsing TOML is half
+/// of what making an FMU instance costs.
+fn built_in(toml: &str) -> Body {
+    Body::from_toml(toml).expect("built-in body")
+}
+
 impl Body {
     /// Parse a body file.
     pub fn from_toml(s: &str) -> Result<Self, crate::Error> {
@@ -129,17 +136,23 @@ impl Body {
 
     /// The built-in Khepera II (`bodies/khepera.toml`).
     pub fn khepera() -> Self {
-        Self::from_toml(include_str!("../../../bodies/khepera.toml")).expect("built-in body")
+        static B: OnceLock<Body> = OnceLock::new();
+        B.get_or_init(|| built_in(include_str!("../../../bodies/khepera.toml")))
+            .clone()
     }
 
     /// The built-in Pioneer 1 (`bodies/pioneer.toml`).
     pub fn pioneer() -> Self {
-        Self::from_toml(include_str!("../../../bodies/pioneer.toml")).expect("built-in body")
+        static B: OnceLock<Body> = OnceLock::new();
+        B.get_or_init(|| built_in(include_str!("../../../bodies/pioneer.toml")))
+            .clone()
     }
 
     /// The built-in e-puck as Enki models it (`bodies/epuck.toml`).
     pub fn epuck() -> Self {
-        Self::from_toml(include_str!("../../../bodies/epuck.toml")).expect("built-in body")
+        static B: OnceLock<Body> = OnceLock::new();
+        B.get_or_init(|| built_in(include_str!("../../../bodies/epuck.toml")))
+            .clone()
     }
 
     pub(crate) fn validate(&self) -> Result<(), crate::Error> {

@@ -90,17 +90,7 @@ fn echo_loopback() -> (
             let Ok(f) = serde_json::from_slice::<Seq>(&sample.payload().to_bytes()) else {
                 return;
             };
-            let c = Cmd {
-                seq: f.seq,
-                omega: 0.0,
-                wheel_left: 0.0,
-                wheel_right: 0.0,
-                winner: 0,
-                fear: 0.0,
-                pleasure: 0.0,
-                hunger: 0.0,
-                training: None,
-            };
+            let c = Cmd::stop(f.seq);
             let Ok(bytes) = serde_json::to_vec(&c) else {
                 return;
             };

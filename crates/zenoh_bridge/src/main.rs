@@ -91,12 +91,11 @@ enum Command {
 }
 
 fn run(cli: Cli) -> Result<(), String> {
-    let mut o = Options {
+    let o = Options {
         prefix: cli.prefix,
         config_file: cli.config,
         listen: cli.listen,
         connect: cli.connect,
-        ..Options::default()
     };
     match cli.command.unwrap_or(Command::Serve {
         params: None,
@@ -126,8 +125,6 @@ fn run(cli: Cli) -> Result<(), String> {
                 "none" => None,
                 name => Some(preset(name).ok_or_else(|| format!("unknown layout {name:?}"))?),
             };
-            o.save_every = save_every;
-            o.save_budget = save_budget;
             if forget_after.is_nan() || forget_after <= 0.0 {
                 return Err("--forget-after: seconds > 0 (inf: never)".into());
             }
@@ -138,6 +135,8 @@ fn run(cli: Cli) -> Result<(), String> {
                 state_dir,
                 max_robots,
                 forget_after,
+                save_every,
+                save_budget,
             };
             let quit = Arc::new(AtomicBool::new(false));
             let q = quit.clone();

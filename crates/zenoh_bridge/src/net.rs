@@ -3,11 +3,11 @@
 //! and a timer thread for the watchdog, `status` and periodic saves. Sync
 //! zenoh API (`Wait`), a FIFO channel and a worker thread per declaration.
 
-use crate::keys::Keys;
-use crate::messages::Cmd;
-use crate::service::{Admission, Answer, Config, Format, Service, save_snapshots};
+use crate::service::{Admission, Answer, Config, Service, save_snapshots};
+use operant_zenoh_wire::messages::Cmd;
+pub use operant_zenoh_wire::options::{Options, zenoh_config};
+use operant_zenoh_wire::{Format, Keys};
 use std::collections::HashMap;
-use std::path::PathBuf;
 use std::sync::atomic::{AtomicBool, Ordering};
 use std::sync::{Arc, Mutex};
 use std::thread::JoinHandle;
@@ -16,70 +16,6 @@ use zenoh::Wait;
 use zenoh::bytes::Encoding;
 use zenoh::key_expr::KeyExpr;
 use zenoh::qos::CongestionControl;
-
-/// Where and how the service runs on zenoh.
-#[derive(Debug, Clone)]
-pub struct Options {
-    /// Key prefix.
-    pub prefix: String,
-    /// A zenoh JSON5 configuration file.
-    pub config_file: Option<PathBuf>,
-    /// Endpoints to listen on (e.g. `tcp/127.0.0.1:7447`).
-    pub listen: Vec<String>,
-    /// Endpoints to connect to (a peer or a zenohd router).
-    pub connect: Vec<String>,
-    /// Seconds between saves of every robot's state (0: only on exit).
-    pub save_every: f64,
-    /// Seconds the saves on the way out may take at most (the most
-    /// recently changed states first; the rest keep their last save).
-    pub save_budget: f64,
-}
-
-impl Default for Options {
-    fn default() -> Self {
-        Self {
-            prefix: "operant".into(),
-            config_file: None,
-            listen: Vec::new(),
-            connect: Vec::new(),
-            save_every: 10.0,
-            save_budget: 5.0,
-        }
-    }
-}
-
-/// The zenoh configuration for `o`: the file if given, then the endpoints.
-/// With explicit endpoints, multicast scouting is switched off (it often
-/// fails in containers, and explicit endpoints make it unnecessary).
-pub fn zenoh_config(o: &Options) -> Result<zenoh::Config, String> {
-    let mut c = match &o.config_file {
-        Some(f) => zenoh::Config::from_file(f).map_err(|e| format!("{}: {e}", f.display()))?,
-        None => zenoh::Config::default(),
-    };
-    let json = |v: &[String]| serde_json::to_string(v).unwrap_or_default();
-    if !o.listen.is_empty() {
-        c.insert_json5("listen/endpoints", &json(&o.listen))
-            .map_err(|e| format!("--listen: {e}"))?;
-    }
-    if !o.connect.is_empty() {
-        c.insert_json5("connect/endpoints", &json(&o.connect))
-            .map_err(|e| format!("--connect: {e}"))?;
-    }
-    if o.config_file.is_none() {
-        // Express commands take a batch each, and zenoh's default data queue
-        // holds 2: a third command in flight made the receive thread wait for
-        // the transmit thread (the fleet benchmark, BENCHMARKS.md). 16 is
-        // zenoh's maximum. A configuration file given with --config decides
-        // this itself.
-        c.insert_json5("transport/link/tx/queue/size/data", "16")
-            .map_err(|e| e.to_string())?;
-    }
-    if !o.listen.is_empty() || !o.connect.is_empty() {
-        c.insert_json5("scouting/multicast/enabled", "false")
-            .map_err(|e| e.to_string())?;
-    }
-    Ok(c)
-}
 
 /// A running service; `stop` (or dropping it) saves every state and ends it.
 pub struct Running {
@@ -95,14 +31,6 @@ pub struct Running {
 
 fn put(session: &zenoh::Session, key: &str, value: &impl serde::Serialize) {
     put_as(session, key, value, Format::Json);
-}
-
-/// The zenoh encoding of a format.
-pub fn encoding(f: Format) -> Encoding {
-    match f {
-        Format::Json => Encoding::APPLICATION_JSON,
-        Format::Cbor => Encoding::APPLICATION_CBOR,
-    }
 }
 
 /// What the service declares for a robot once it exists: its liveliness
@@ -164,11 +92,7 @@ fn on_sense(
     };
     let bytes = sample.payload().to_bytes();
     // A robot that speaks CBOR is answered in CBOR; JSON otherwise.
-    let format = if *sample.encoding() == Encoding::APPLICATION_CBOR {
-        Format::Cbor
-    } else {
-        Format::Json
-    };
+    let format = Format::of(sample.encoding());
     // Admission first (a new robot's frame goes to the maker unparsed, so a
     // flood of new ids costs the receive task little), then a live robot's
     // frame is parsed outside the lock, which is held for the step alone.
@@ -215,7 +139,7 @@ fn answer_robot(
         Answer::Cmd(c) => {
             let declared = links.lock().ok().and_then(|l| l.get(robot).cloned());
             match (declared, format.encode(&c)) {
-                (Some(r), Ok(bytes)) => drop(r.cmd.put(bytes).encoding(encoding(format)).wait()),
+                (Some(r), Ok(bytes)) => drop(r.cmd.put(bytes).encoding(format.encoding()).wait()),
                 _ => put_as(s, &k.key(robot, "cmd"), &c, format),
             }
         }
@@ -227,7 +151,7 @@ fn put_as(session: &zenoh::Session, key: &str, value: &impl serde::Serialize, f:
     if let Ok(bytes) = f.encode(value) {
         let _ = session
             .put(key, bytes)
-            .encoding(encoding(f))
+            .encoding(f.encoding())
             .congestion_control(CongestionControl::Block)
             .express(true)
             .wait();
@@ -245,10 +169,15 @@ pub fn serve_loopback(config: Config) -> Result<(Running, Options), String> {
     let endpoint = format!("tcp/127.0.0.1:{port}");
     let server = Options {
         listen: vec![endpoint.clone()],
-        save_every: 0.0,
         ..Options::default()
     };
-    let running = serve(&server, config)?;
+    let running = serve(
+        &server,
+        Config {
+            save_every: 0.0,
+            ..config
+        },
+    )?;
     let client = Options {
         connect: vec![endpoint],
         ..Options::default()
@@ -262,6 +191,7 @@ pub fn serve(o: &Options, config: Config) -> Result<Running, String> {
         .wait()
         .map_err(|e| format!("zenoh: {e}"))?;
     let keys = Keys::new(&o.prefix);
+    let (save_every, save_budget) = (config.save_every, config.save_budget);
     let service = Arc::new(Mutex::new(Service::new(config)));
     let stop = Arc::new(AtomicBool::new(false));
     let t0 = Instant::now();
@@ -413,7 +343,7 @@ pub fn serve(o: &Options, config: Config) -> Result<Running, String> {
             keys.clone(),
             service.clone(),
             stop.clone(),
-            o.save_every,
+            save_every,
             links.clone(),
             alive.clone(),
         );
@@ -565,7 +495,7 @@ pub fn serve(o: &Options, config: Config) -> Result<Running, String> {
     }
     Ok(Running {
         stop,
-        save_budget: Duration::from_secs_f64(o.save_budget.clamp(0.0, 3600.0)),
+        save_budget: Duration::from_secs_f64(save_budget.clamp(0.0, 3600.0)),
         threads,
         service,
         session,
@@ -613,35 +543,5 @@ impl Drop for Running {
 pub fn stop_all(session: &zenoh::Session, keys: &Keys, robots: &[String]) {
     for r in robots {
         put(session, &keys.key(r, "cmd"), &Cmd::stop(0));
-    }
-}
-
-#[cfg(test)]
-mod tests {
-    use super::*;
-
-    fn queue(c: &zenoh::Config) -> String {
-        c.get_json("transport/link/tx/queue/size/data").unwrap()
-    }
-
-    #[test]
-    fn express_commands_get_zenohs_largest_data_queue_unless_a_file_decides() {
-        let ours = zenoh_config(&Options::default()).unwrap();
-        assert_eq!(queue(&ours), "16");
-        let dir = std::env::temp_dir().join(format!("operant-queue-{}", std::process::id()));
-        std::fs::create_dir_all(&dir).unwrap();
-        let file = dir.join("z.json5");
-        std::fs::write(
-            &file,
-            "{ transport: { link: { tx: { queue: { size: { data: 4 } } } } } }",
-        )
-        .unwrap();
-        let theirs = zenoh_config(&Options {
-            config_file: Some(file),
-            ..Options::default()
-        })
-        .unwrap();
-        assert_eq!(queue(&theirs), "4");
-        std::fs::remove_dir_all(&dir).unwrap();
     }
 }

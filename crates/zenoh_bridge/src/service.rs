@@ -2,8 +2,11 @@
 //! counters and watchdog; every input is bytes and the time, every output a
 //! message to publish. The zenoh layer (`net`) is a thin shell around this.
 
-use crate::messages::{Cmd, ErrorMsg, LayoutDecl, Sense, Status, TrainRequest, Training};
 use operant_core::{Controller, Params, SensorLayout, Trainer, Wheels};
+pub use operant_zenoh_wire::Format;
+use operant_zenoh_wire::messages::{
+    Cmd, ErrorMsg, LayoutDecl, Sense, Status, TrainRequest, Training,
+};
 use std::collections::{BTreeMap, HashMap};
 use std::path::PathBuf;
 
@@ -25,6 +28,11 @@ pub struct Config {
     /// as a snapshot (and saved, with a state directory) and its controller
     /// dropped, restored on its next frame. Infinite: never.
     pub forget_after: f64,
+    /// Seconds between saves of every robot's state (0: only on exit).
+    pub save_every: f64,
+    /// Seconds the saves on the way out may take at most (the most
+    /// recently changed states first; the rest keep their last save).
+    pub save_budget: f64,
 }
 
 impl Default for Config {
@@ -36,6 +44,8 @@ impl Default for Config {
             state_dir: None,
             max_robots: 10_000,
             forget_after: 60.0,
+            save_every: 10.0,
+            save_budget: 5.0,
         }
     }
 }
@@ -107,43 +117,6 @@ impl Robot {
         let t = Trainer::driving(req.config, &self.ctl, req.period).map_err(|e| e.to_string())?;
         self.trainer = Some((None, t));
         Ok(())
-    }
-}
-
-/// A payload format, declared in the zenoh encoding.
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
-pub enum Format {
-    /// application/json (the default).
-    Json,
-    /// application/cbor.
-    Cbor,
-}
-
-impl Format {
-    /// Decode a message.
-    pub fn decode<T: serde::de::DeserializeOwned>(self, bytes: &[u8]) -> Result<T, String> {
-        match self {
-            Format::Json => serde_json::from_slice(bytes).map_err(|e| e.to_string()),
-            // Through a JSON value: CBOR writers send 0 as an integer, and a
-            // float field should take it as JSON's does.
-            Format::Cbor => {
-                let v: serde_json::Value =
-                    ciborium::from_reader(bytes).map_err(|e| e.to_string())?;
-                serde_json::from_value(v).map_err(|e| e.to_string())
-            }
-        }
-    }
-
-    /// Encode a message.
-    pub fn encode<T: serde::Serialize>(self, value: &T) -> Result<Vec<u8>, String> {
-        match self {
-            Format::Json => serde_json::to_vec(value).map_err(|e| e.to_string()),
-            Format::Cbor => {
-                let mut out = Vec::new();
-                ciborium::into_writer(value, &mut out).map_err(|e| e.to_string())?;
-                Ok(out)
-            }
-        }
     }
 }
 

@@ -94,7 +94,12 @@ fn watchdog_stops_a_silent_robot_once_and_marks_it_stale() {
     assert_eq!(stops.len(), 1);
     let (id, c) = &stops[0];
     assert_eq!(
-        (id.as_str(), c.seq, c.wheel_left, c.wheel_right),
+        (
+            id.as_str(),
+            c.seq,
+            c.command.wheel_left,
+            c.command.wheel_right
+        ),
         ("r", 9, 0.0, 0.0)
     );
     assert!(s.watchdog(2.0).is_empty(), "one stop, not a stream");
@@ -224,7 +229,10 @@ fn a_robot_that_asks_to_be_trained_gets_the_protocols_nodes_and_manoeuvre_and_on
         }))
     };
     let hit = cmd_of(s.on_sense("t1", &plain(2, true), 0.1));
-    assert!(hit.wheel_left < 0.0 && hit.wheel_right < 0.0, "{hit:?}");
+    assert!(
+        hit.command.wheel_left < 0.0 && hit.command.wheel_right < 0.0,
+        "{hit:?}"
+    );
     assert_eq!(hit.training.unwrap().training_collisions, 1);
     let back = cmd_of(s.on_sense("t1", &plain(3, false), 0.2));
     assert_eq!(back.training.unwrap().phase, operant_core::Phase::Backing);
@@ -256,12 +264,15 @@ fn control_wander_lets_the_controller_drive_and_runs_the_get_free_manoeuvre_on_a
     let free = cmd_of(s.on_sense("w1", &at(2, false), 0.1));
     assert_eq!(free.training.unwrap().phase, operant_core::Phase::Done);
     assert_eq!(
-        (free.wheel_left, free.wheel_right),
-        (plain.wheel_left, plain.wheel_right)
+        (free.command.wheel_left, free.command.wheel_right),
+        (plain.command.wheel_left, plain.command.wheel_right)
     );
     // A contact: backing, both wheels back, and no training collision.
     let hit = cmd_of(s.on_sense("w1", &at(3, true), 0.2));
-    assert!(hit.wheel_left < 0.0 && hit.wheel_right < 0.0, "{hit:?}");
+    assert!(
+        hit.command.wheel_left < 0.0 && hit.command.wheel_right < 0.0,
+        "{hit:?}"
+    );
     let t = hit.training.unwrap();
     assert_eq!((t.training_collisions, t.manoeuvre_contacts), (0, 1));
     // The manoeuvre turns on the flag, so every frame must carry it.
@@ -323,7 +334,7 @@ fn a_robot_that_goes_silent_mid_manoeuvre_gets_the_watchdogs_stop() {
     };
     cmd_of(s.on_sense("m1", &frame(1, false, true), 0.0));
     let hit = cmd_of(s.on_sense("m1", &frame(2, true, false), 0.1));
-    assert!(hit.wheel_left < 0.0, "backing off");
+    assert!(hit.command.wheel_left < 0.0, "backing off");
     let back = cmd_of(s.on_sense("m1", &frame(3, false, false), 0.2));
     assert_eq!(back.training.unwrap().phase, operant_core::Phase::Backing);
     // Silence: past the watchdog the robot gets one zero command.
@@ -335,7 +346,10 @@ fn a_robot_that_goes_silent_mid_manoeuvre_gets_the_watchdogs_stop() {
     assert_eq!(stops.len(), 1);
     let (robot, stop) = &stops[0];
     assert_eq!(robot, "m1");
-    assert_eq!((stop.seq, stop.wheel_left, stop.wheel_right), (3, 0.0, 0.0));
+    assert_eq!(
+        (stop.seq, stop.command.wheel_left, stop.command.wheel_right),
+        (3, 0.0, 0.0)
+    );
     assert!(s.status("m1", 1.0).unwrap().stale);
 }
 

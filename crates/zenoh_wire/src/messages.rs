@@ -5,7 +5,8 @@ use operant_core::{MotorCommand, Phase, SensorFrame, TrainingConfig};
 use serde::{Deserialize, Serialize};
 
 /// `<prefix>/<robot>/sense`: one sensor frame.
-#[derive(Debug, Clone, Default, PartialEq, Serialize, Deserialize, schemars::JsonSchema)]
+#[derive(Debug, Clone, Default, PartialEq, Serialize, Deserialize)]
+#[cfg_attr(feature = "schemars", derive(schemars::JsonSchema))]
 #[serde(deny_unknown_fields)]
 pub struct Sense {
     /// The robot's sequence number; the command that answers it carries it back.
@@ -64,7 +65,8 @@ impl Sense {
 }
 
 /// A robot's request to be trained by the service.
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize, schemars::JsonSchema)]
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[cfg_attr(feature = "schemars", derive(schemars::JsonSchema))]
 #[serde(deny_unknown_fields)]
 pub struct TrainRequest {
     /// The robot's control period, s: the protocol's times are counted in it.
@@ -89,7 +91,8 @@ impl Default for TrainRequest {
 }
 
 /// Where the service's training protocol is for a robot.
-#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize, schemars::JsonSchema)]
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[cfg_attr(feature = "schemars", derive(schemars::JsonSchema))]
 pub struct Training {
     /// The protocol's phase this cycle: `node`, `backing`, `turning`, `done`.
     pub phase: Phase,
@@ -104,7 +107,8 @@ pub struct Training {
 }
 
 /// A layout by preset name or in full.
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize, schemars::JsonSchema)]
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[cfg_attr(feature = "schemars", derive(schemars::JsonSchema))]
 #[serde(untagged)]
 pub enum LayoutDecl {
     /// `khepera` (8 + 8, all sensors), `khepera6` (the paper's 6 + 6), `pioneer`.
@@ -118,25 +122,16 @@ pub enum LayoutDecl {
     },
 }
 
-/// `<prefix>/<robot>/cmd`: the answer to one frame.
-#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize, schemars::JsonSchema)]
+/// `<prefix>/<robot>/cmd`: the answer to one frame, core's `MotorCommand`
+/// (its fields at the top level of the message) with the frame's `seq`.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[cfg_attr(feature = "schemars", derive(schemars::JsonSchema))]
 pub struct Cmd {
     /// The frame's `seq`.
     pub seq: u64,
-    /// Angular velocity, rad/s, counter-clockwise positive.
-    pub omega: f64,
-    /// Left wheel speed, m/s.
-    pub wheel_left: f64,
-    /// Right wheel speed, m/s.
-    pub wheel_right: f64,
-    /// The winning angular-map node.
-    pub winner: u32,
-    /// Fear drive activation.
-    pub fear: f64,
-    /// Pleasure drive activation.
-    pub pleasure: f64,
-    /// Hunger signal.
-    pub hunger: f64,
+    /// The command: wheel speeds, the winning node, the drives.
+    #[serde(flatten)]
+    pub command: MotorCommand,
     /// The training protocol, while the service trains this robot.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub training: Option<Training>,
@@ -146,15 +141,9 @@ impl Cmd {
     /// From a core command.
     pub fn from_core(seq: u64, c: &MotorCommand) -> Self {
         Self {
-            training: None,
             seq,
-            omega: c.omega,
-            wheel_left: c.wheel_left,
-            wheel_right: c.wheel_right,
-            winner: c.winner,
-            fear: c.fear,
-            pleasure: c.pleasure,
-            hunger: c.hunger,
+            command: *c,
+            training: None,
         }
     }
 
@@ -165,7 +154,8 @@ impl Cmd {
 }
 
 /// `<prefix>/<robot>/status`: once a second.
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize, schemars::JsonSchema)]
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[cfg_attr(feature = "schemars", derive(schemars::JsonSchema))]
 pub struct Status {
     /// The robot id.
     pub robot: String,
@@ -187,7 +177,8 @@ pub struct Status {
 }
 
 /// `<prefix>/<robot>/error`: why a frame was refused.
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize, schemars::JsonSchema)]
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[cfg_attr(feature = "schemars", derive(schemars::JsonSchema))]
 pub struct ErrorMsg {
     /// The frame's `seq`, when it could be read.
     pub seq: Option<u64>,
