@@ -100,7 +100,11 @@ struct Simulate {
     fault_estop_after: Option<u64>,
 }
 
-const DEFAULTS: Defaults = Defaults::pioneer_sized("can-link");
+/// Where the loop starts from: the body file's `dt` and `[door]`
+/// (`bodies/pioneer.toml`, the platform's one description).
+fn defaults() -> Defaults {
+    Defaults::pioneer("can-link")
+}
 
 fn main() -> ExitCode {
     let cli = Cli::parse();
@@ -202,7 +206,7 @@ fn drive(cli: &Cli) -> Result<i32, LinkError> {
     let signals = Signals::install()?;
     let bus = bus::open(&addr, cli.kbit.unwrap_or_else(|| profile.kbit()))?;
     let mut rover = CanRover::start(bus, profile, cfg)?;
-    let summary = operant_link::run(&mut rover, &cli.link, &DEFAULTS, &signals);
+    let summary = operant_link::run(&mut rover, &cli.link, &defaults(), &signals);
     let (out, inn) = rover.frames();
     eprintln!("can-link: {out} frames sent, {inn} received");
     Ok(operant_link::finish(&summary, &cli.link))

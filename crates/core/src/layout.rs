@@ -80,10 +80,12 @@ impl SensorLayout {
         }
     }
 
-    /// Pioneer 1: 7 sonars, range polarity against 5 m (readings in mm).
+    /// Pioneer 1: 7 sonars, range polarity against 0.5 m (readings in mm;
+    /// nearer than 0.5 m is an obstacle, the room beyond is not), as
+    /// `bodies/pioneer.toml`'s `cs_max_mm`.
     pub fn pioneer() -> Self {
         Self {
-            proximity: vec![Polarity::Range { max: 5000.0 }; 7],
+            proximity: vec![Polarity::Range { max: 500.0 }; 7],
             light: Vec::new(),
         }
     }

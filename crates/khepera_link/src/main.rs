@@ -77,16 +77,11 @@ struct Simulate {
     fault_echo: bool,
 }
 
-const DEFAULTS: Defaults = Defaults {
-    name: "khepera-link",
-    period: Duration::from_millis(100),
-    // The longest backing of explore's get-free manoeuvre: a body diameter (70 mm).
-    escape_back: 0.07,
-    // About the time to cross a 0.6 m x 0.6 m arena's diagonal at 4 cm/s.
-    node_time: 1.0,
-    // Turns in place at the simulator's (`operant_sim::training::SIM_TURN_SPEED`): at 1 the trained robot missed the goal test's goal from 2 of 4 training seeds, at 2 from none.
-    turn_speed: 2.0,
-};
+/// Where the loop starts from: the body file's `dt` and `[door]`
+/// (`bodies/khepera.toml`, the platform's one description).
+fn defaults() -> Defaults {
+    Defaults::khepera("khepera-link")
+}
 
 fn main() -> ExitCode {
     let cli = Cli::parse();
@@ -131,7 +126,7 @@ fn drive(cli: &Cli) -> Result<i32, LinkError> {
     robot
         .version()
         .map_err(|e| e.context(format!("{addr}: the robot does not answer B")))?;
-    let summary = operant_link::run(&mut robot, &cli.link, &DEFAULTS, &signals);
+    let summary = operant_link::run(&mut robot, &cli.link, &defaults(), &signals);
     Ok(operant_link::finish(&summary, &cli.link))
 }
 

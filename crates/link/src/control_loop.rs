@@ -31,17 +31,45 @@ pub struct Defaults {
 }
 
 impl Defaults {
-    /// A Pioneer-sized robot at the simulator's settings, at 10 Hz: back off
-    /// a body diameter (440 mm), a node stays on 1 s, turns in place at the
-    /// simulator's speed (`operant_sim::training::SIM_TURN_SPEED`).
-    pub const fn pioneer_sized(name: &'static str) -> Self {
-        Self {
-            name,
-            period: Duration::from_millis(100),
-            escape_back: 0.44,
-            node_time: 1.0,
-            turn_speed: 2.0,
+    /// A link's defaults from a body file (`bodies/*.toml`, the one
+    /// description of a platform): its control period `dt` and its `[door]`.
+    pub fn from_body(name: &'static str, body_toml: &str) -> Result<Self, String> {
+        #[derive(serde::Deserialize)]
+        struct Door {
+            escape_back: f64,
+            node_time: f64,
+            turn_speed: f64,
         }
+        #[derive(serde::Deserialize)]
+        struct File {
+            dt: f64,
+            door: Door,
+        }
+        let f: File = toml::from_str(body_toml).map_err(|e| format!("body file: {e}"))?;
+        let ok = |v: f64| v.is_finite() && v > 0.0;
+        let d = &f.door;
+        if !(ok(f.dt) && f.dt <= 60.0 && ok(d.escape_back) && ok(d.node_time) && ok(d.turn_speed)) {
+            return Err("body file: dt and [door]'s values must be positive".into());
+        }
+        Ok(Self {
+            name,
+            period: Duration::from_secs_f64(f.dt),
+            escape_back: f.door.escape_back,
+            node_time: f.door.node_time,
+            turn_speed: f.door.turn_speed,
+        })
+    }
+
+    /// A Khepera II's (`bodies/khepera.toml`).
+    pub fn khepera(name: &'static str) -> Self {
+        Self::from_body(name, include_str!("../../../bodies/khepera.toml"))
+            .expect("the built-in body has a [door]")
+    }
+
+    /// A Pioneer 1's, and a Pioneer-sized rover's (`bodies/pioneer.toml`).
+    pub fn pioneer(name: &'static str) -> Self {
+        Self::from_body(name, include_str!("../../../bodies/pioneer.toml"))
+            .expect("the built-in body has a [door]")
     }
 }
 

@@ -73,7 +73,11 @@ struct Simulate {
     fault_stay_open: bool,
 }
 
-const DEFAULTS: Defaults = Defaults::pioneer_sized("pioneer-link");
+/// Where the loop starts from: the body file's `dt` and `[door]`
+/// (`bodies/pioneer.toml`, the platform's one description).
+fn defaults() -> Defaults {
+    Defaults::pioneer("pioneer-link")
+}
 
 fn main() -> ExitCode {
     let cli = Cli::parse();
@@ -116,7 +120,7 @@ fn drive(cli: &Cli) -> Result<i32, LinkError> {
         "pioneer-link: connected to {:?} ({} {}), {} units",
         robot.ident.name, robot.ident.class, robot.ident.subclass, robot.rtype.name
     );
-    let summary = operant_link::run(&mut robot, &cli.link, &DEFAULTS, &signals);
+    let summary = operant_link::run(&mut robot, &cli.link, &defaults(), &signals);
     let d = robot.dropped();
     if d.bad_checksums + d.bad_lengths > 0 {
         eprintln!(

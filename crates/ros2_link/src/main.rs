@@ -189,7 +189,11 @@ struct SimArgs {
     fault_silent_after: Option<u64>,
 }
 
-const DEFAULTS: Defaults = Defaults::pioneer_sized("ros2-link");
+/// Where the loop starts from: the body file's `dt` and `[door]`
+/// (`bodies/pioneer.toml`, the platform's one description).
+fn defaults() -> Defaults {
+    Defaults::pioneer("ros2-link")
+}
 
 fn main() -> ExitCode {
     let cli = Cli::parse();
@@ -254,7 +258,7 @@ fn drive(cli: &Cli) -> Result<i32, LinkError> {
     let wire = ZenohWire::open(node, &cli.ros.resolve(&cli.cmd_vel), &cfg.subscriptions())
         .map_err(LinkError::Config)?;
     let mut robot = Ros2Robot::new(wire, cfg)?;
-    let summary = operant_link::run(&mut robot, &cli.link, &DEFAULTS, &signals);
+    let summary = operant_link::run(&mut robot, &cli.link, &defaults(), &signals);
     eprintln!(
         "ros2-link: {} Twists sent, {} malformed messages{}",
         robot.sent,

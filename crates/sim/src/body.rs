@@ -64,6 +64,20 @@ pub struct LightModel {
     pub noise: f64,
 }
 
+/// What a link to a real robot of this body starts from (its `Defaults`):
+/// section 5's explore protocol at the body's control period `dt`. Here so
+/// that the body file is the one description of a platform.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Door {
+    /// The longest backing of the get-free manoeuvre, m.
+    pub escape_back: f64,
+    /// Seconds a node stays on without a collision.
+    pub node_time: f64,
+    /// Wheel speed of the turns in place, in cruise speeds.
+    pub turn_speed: f64,
+}
+
 /// A differential-drive robot and its sensors.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
@@ -103,6 +117,9 @@ pub struct Body {
     /// Wheel slip: standard deviation of the relative error of each wheel's travel.
     #[serde(default)]
     pub slip: f64,
+    /// A real robot's link defaults, for the built-in platforms.
+    #[serde(default)]
+    pub door: Option<Door>,
 }
 
 /// A body file compiled in, parsed once per process: parsing TOML is half
