@@ -44,19 +44,19 @@ struct Cli {
     #[arg(long, conflicts_with = "ranges")]
     zenoh_sense: Option<String>,
     /// Range that maps to "nothing near", m.
-    #[arg(long, default_value_t = 0.5)]
+    #[arg(long, default_value_t = operant_link::platform::pioneer().range_full_scale_mm() / 1000.0)]
     max_range: f64,
     /// A range at or below this is a collision, m.
-    #[arg(long, default_value_t = 0.1)]
+    #[arg(long, default_value_t = operant_link::platform::pioneer().range_min_mm() / 1000.0)]
     collision_range: f64,
     /// Track width, m.
-    #[arg(long, default_value_t = 0.33)]
+    #[arg(long, default_value_t = operant_link::platform::pioneer().wheel_base)]
     track: f64,
     /// Forward speed, m/s.
-    #[arg(long, default_value_t = 0.2)]
+    #[arg(long, default_value_t = operant_link::platform::pioneer().cruise_speed)]
     cruise: f64,
     /// Largest wheel speed, m/s.
-    #[arg(long, default_value_t = 0.4)]
+    #[arg(long, default_value_t = operant_link::platform::pioneer().max_wheel_speed)]
     max_speed: f64,
     /// ODrive: LEFT,RIGHT node ids.
     #[arg(long, value_delimiter = ',', default_value = "0,1")]

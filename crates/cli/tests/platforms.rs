@@ -51,7 +51,20 @@ fn the_link_defaults_are_the_body_files() {
             body.name
         );
     }
-    assert!(Defaults::from_body("x", "dt = 0.1").is_err(), "no [door]");
+    let p = operant_link::platform::pioneer();
+    let b = Body::pioneer();
+    assert_eq!(
+        (p.wheel_base, p.cruise_speed, p.max_wheel_speed),
+        (b.wheel_base, b.cruise_speed, b.max_wheel_speed)
+    );
+    // The links' sonar flags (--max-range, --min-range): the CS full scale.
+    let (layout, _) = full(&b);
+    assert_eq!(
+        layout.proximity[0],
+        Polarity::Range {
+            max: p.range_full_scale_mm()
+        }
+    );
 }
 
 #[test]

@@ -31,45 +31,26 @@ pub struct Defaults {
 }
 
 impl Defaults {
-    /// A link's defaults from a body file (`bodies/*.toml`, the one
-    /// description of a platform): its control period `dt` and its `[door]`.
-    pub fn from_body(name: &'static str, body_toml: &str) -> Result<Self, String> {
-        #[derive(serde::Deserialize)]
-        struct Door {
-            escape_back: f64,
-            node_time: f64,
-            turn_speed: f64,
-        }
-        #[derive(serde::Deserialize)]
-        struct File {
-            dt: f64,
-            door: Door,
-        }
-        let f: File = toml::from_str(body_toml).map_err(|e| format!("body file: {e}"))?;
-        let ok = |v: f64| v.is_finite() && v > 0.0;
-        let d = &f.door;
-        if !(ok(f.dt) && f.dt <= 60.0 && ok(d.escape_back) && ok(d.node_time) && ok(d.turn_speed)) {
-            return Err("body file: dt and [door]'s values must be positive".into());
-        }
-        Ok(Self {
+    /// A link's defaults from a platform (its body file): its control
+    /// period `dt` and its `[door]`.
+    pub fn of(name: &'static str, p: &crate::platform::Platform) -> Self {
+        Self {
             name,
-            period: Duration::from_secs_f64(f.dt),
-            escape_back: f.door.escape_back,
-            node_time: f.door.node_time,
-            turn_speed: f.door.turn_speed,
-        })
+            period: Duration::from_secs_f64(p.dt),
+            escape_back: p.door.escape_back,
+            node_time: p.door.node_time,
+            turn_speed: p.door.turn_speed,
+        }
     }
 
     /// A Khepera II's (`bodies/khepera.toml`).
     pub fn khepera(name: &'static str) -> Self {
-        Self::from_body(name, include_str!("../../../bodies/khepera.toml"))
-            .expect("the built-in body has a [door]")
+        Self::of(name, crate::platform::khepera())
     }
 
     /// A Pioneer 1's, and a Pioneer-sized rover's (`bodies/pioneer.toml`).
     pub fn pioneer(name: &'static str) -> Self {
-        Self::from_body(name, include_str!("../../../bodies/pioneer.toml"))
-            .expect("the built-in body has a [door]")
+        Self::of(name, crate::platform::pioneer())
     }
 }
 

@@ -18,6 +18,7 @@ pub mod brain;
 pub mod control_loop;
 mod error;
 pub mod options;
+pub mod platform;
 pub mod quantise;
 #[cfg(feature = "zenoh")]
 pub mod remote;

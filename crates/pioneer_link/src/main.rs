@@ -36,17 +36,18 @@ struct Cli {
     /// Pioneer's 8 front sonars 0 to 7).
     #[arg(long, value_delimiter = ',')]
     sonars: Vec<usize>,
-    /// Sonar range that maps to "nothing near", mm (the CSs' full scale).
-    #[arg(long, default_value_t = 500.0)]
+    /// Sonar range that maps to "nothing near", mm (the CSs' full scale;
+    /// `bodies/pioneer.toml`'s `cs_max_mm`).
+    #[arg(long, default_value_t = operant_link::platform::pioneer().range_full_scale_mm())]
     max_range: f64,
-    /// A sonar at or below this reads as a collision, mm.
-    #[arg(long, default_value_t = 100.0)]
+    /// A sonar at or below this reads as a collision, mm (the body's `min_mm`).
+    #[arg(long, default_value_t = operant_link::platform::pioneer().range_min_mm())]
     min_range: f64,
     /// Motion commands: vel2 (both wheels) or vel-rvel (VEL mm/s and RVEL deg/s).
     #[arg(long, default_value = "vel2", value_parser = ["vel2", "vel-rvel"])]
     drive: String,
     /// Forward speed, m/s.
-    #[arg(long, default_value_t = 0.2)]
+    #[arg(long, default_value_t = operant_link::platform::pioneer().cruise_speed)]
     cruise: f64,
     #[command(flatten)]
     link: LinkArgs,

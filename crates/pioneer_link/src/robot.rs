@@ -46,10 +46,10 @@ impl Default for Config {
     fn default() -> Self {
         Self {
             sonars: Vec::new(),
-            max_range: 500.0,
-            min_range: 100.0,
+            max_range: operant_link::platform::pioneer().range_full_scale_mm(),
+            min_range: operant_link::platform::pioneer().range_min_mm(),
             drive: DriveMode::Vel2,
-            cruise_speed: 0.2,
+            cruise_speed: operant_link::platform::pioneer().cruise_speed,
             robot_type: None,
             sip_timeout: 1.0,
         }

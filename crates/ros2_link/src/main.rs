@@ -39,10 +39,10 @@ struct Cli {
     #[arg(long = "range", value_name = "TOPIC")]
     ranges: Vec<String>,
     /// Range that maps to "nothing near", m (the CSs' full scale).
-    #[arg(long, default_value_t = 0.5)]
+    #[arg(long, default_value_t = operant_link::platform::pioneer().range_full_scale_mm() / 1000.0)]
     max_range: f64,
     /// A CS at or below this range is a collision, m (0: only --bumper).
-    #[arg(long, default_value_t = 0.1)]
+    #[arg(long, default_value_t = operant_link::platform::pioneer().range_min_mm() / 1000.0)]
     min_range: f64,
     /// A std_msgs/Bool bumper topic: true is a collision.
     #[arg(long)]
@@ -54,13 +54,13 @@ struct Cli {
     #[arg(long, default_value = "cmd_vel")]
     cmd_vel: String,
     /// Track width the controller drives with, m.
-    #[arg(long, default_value_t = 0.33)]
+    #[arg(long, default_value_t = operant_link::platform::pioneer().wheel_base)]
     track: f64,
     /// Forward speed, m/s.
-    #[arg(long, default_value_t = 0.2)]
+    #[arg(long, default_value_t = operant_link::platform::pioneer().cruise_speed)]
     cruise: f64,
     /// Largest linear.x, m/s (a faster command is scaled down, curvature kept).
-    #[arg(long, default_value_t = 0.4)]
+    #[arg(long, default_value_t = operant_link::platform::pioneer().max_wheel_speed)]
     max_speed: f64,
     /// Largest angular.z, rad/s.
     #[arg(long, default_value_t = 2.5)]
