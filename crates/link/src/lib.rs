@@ -7,8 +7,11 @@
 //! controller runs embedded (default) or in an operant-zenoh service
 //! (`--zenoh`). Protocol codecs live in each link's crate, sans-IO. Also
 //! here: [`serving`] (what the link binaries' `main`s share), [`quantise`],
-//! [`testing`] (virtual-robot peers and Fig 11 through a wire) and, with
-//! zenoh, `sense_source` (range CSs from a `sense` key).
+//! [`testing`] (virtual-robot peers and Fig 11 through a wire), [`simulate`]
+//! (the virtual robots' shared `simulate` subcommand), [`platform`] (the
+//! built-in robots' facts, read from `bodies/*.toml`, that the links'
+//! defaults come from) and, with zenoh, `sense_source` (range CSs from a
+//! `sense` key; the messages and client are operant-zenoh-wire's).
 #![forbid(unsafe_code)]
 #![warn(missing_docs)]
 
