@@ -9,10 +9,13 @@
 //! `config/secure/` (beside this crate's `src/`) is a mutual-TLS +
 //! access-control deployment; the `tls` feature (default) builds zenoh's TLS.
 
+pub mod fleet;
 pub mod net;
 pub mod robot;
 pub mod schemas;
 pub mod service;
+pub mod share;
+pub mod store;
 
 // The wire, shared with the robot links (operant-zenoh-wire).
 pub use operant_zenoh_wire::{keys, messages};

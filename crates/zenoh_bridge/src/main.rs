@@ -60,7 +60,16 @@ enum Command {
         /// (saved with --state-dir, else in memory), restored on its next frame.
         #[arg(long, default_value_t = 60.0)]
         forget_after: f64,
+        /// Share the robots with the other services of a fleet under this id
+        /// ("" or "auto": the zenoh session's id): each robot answered by one
+        /// live member, its state put on <prefix>/<robot>/snapshot every
+        /// --save-every seconds and when it is let go.
+        #[arg(long)]
+        fleet: Option<String>,
     },
+    /// Hold the fleet's shared states (<prefix>/*/snapshot) and answer gets
+    /// for them: a zenoh router with a storage (run two for two copies).
+    Store,
     /// Write the messages' JSON Schema files (the repo keeps them in schemas/).
     Schemas {
         /// Directory.
@@ -106,6 +115,7 @@ fn run(cli: Cli) -> Result<(), String> {
         save_every: 10.0,
         save_budget: 5.0,
         forget_after: 60.0,
+        fleet: None,
     }) {
         Command::Serve {
             params,
@@ -116,6 +126,7 @@ fn run(cli: Cli) -> Result<(), String> {
             save_every,
             save_budget,
             forget_after,
+            fleet,
         } => {
             let params = match params {
                 Some(f) => operant_store::load_params(&f)?,
@@ -128,6 +139,14 @@ fn run(cli: Cli) -> Result<(), String> {
             if forget_after.is_nan() || forget_after <= 0.0 {
                 return Err("--forget-after: seconds > 0 (inf: never)".into());
             }
+            let fleet = fleet.map(|id| if id == "auto" { String::new() } else { id });
+            if let Some(id) = fleet.as_deref().filter(|id| !id.is_empty())
+                && !operant_zenoh::keys::valid_robot_id(id)
+            {
+                return Err(format!(
+                    "--fleet {id:?}: one key chunk of letters, digits, '-', '_' or '.'"
+                ));
+            }
             let config = Config {
                 params,
                 default_layout,
@@ -137,6 +156,7 @@ fn run(cli: Cli) -> Result<(), String> {
                 forget_after,
                 save_every,
                 save_budget,
+                fleet,
             };
             let quit = Arc::new(AtomicBool::new(false));
             let q = quit.clone();
@@ -152,6 +172,24 @@ fn run(cli: Cli) -> Result<(), String> {
             }
             let n = running.stop()?;
             eprintln!("operant-zenoh: stopped, {n} state(s) saved");
+            Ok(())
+        }
+        Command::Store => {
+            let quit = Arc::new(AtomicBool::new(false));
+            let q = quit.clone();
+            ctrlc::set_handler(move || q.store(true, Ordering::Relaxed))
+                .map_err(|e| e.to_string())?;
+            let running = operant_zenoh::share::serve_store(&o)?;
+            eprintln!(
+                "operant-zenoh: a router holding {}/*/snapshot (Ctrl-C to stop)",
+                o.prefix
+            );
+            while !quit.load(Ordering::Relaxed) {
+                std::thread::sleep(std::time::Duration::from_millis(50));
+            }
+            let n = running.storage.store.lock().map(|g| g.len()).unwrap_or(0);
+            drop(running);
+            eprintln!("operant-zenoh: store stopped, it held {n} robots' states");
             Ok(())
         }
         Command::Schemas { out } => {

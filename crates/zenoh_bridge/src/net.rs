@@ -4,6 +4,7 @@
 //! zenoh API (`Wait`), a FIFO channel and a worker thread per declaration.
 
 use crate::service::{Admission, Answer, Config, Service, save_snapshots};
+use crate::share::{Membership, Storage};
 use operant_zenoh_wire::messages::Cmd;
 pub use operant_zenoh_wire::options::{Options, zenoh_config};
 use operant_zenoh_wire::{Format, Keys};
@@ -25,8 +26,11 @@ pub struct Running {
     /// The service's state, shared with the workers.
     pub service: Arc<Mutex<Service>>,
     session: zenoh::Session,
+    keys: Keys,
     _sense: zenoh::pubsub::Subscriber<()>,
     _alive: zenoh::liveliness::LivelinessToken,
+    /// In a fleet: this member's storage and membership.
+    fleet: Option<(Storage, Membership)>,
 }
 
 fn put(session: &zenoh::Session, key: &str, value: &impl serde::Serialize) {
@@ -113,6 +117,7 @@ fn on_sense(
             let e = crate::service::refusal(robot, served, &crate::service::parse(&bytes, format));
             put_as(s, &k.key(robot, "error"), &e, format);
         }
+        Admission::Elsewhere => {}
         Admission::Queue => {
             let _ = maker.send(Queued {
                 robot: robot.to_string(),
@@ -186,11 +191,14 @@ pub fn serve_loopback(config: Config) -> Result<(Running, Options), String> {
 }
 
 /// Open a session and serve.
-pub fn serve(o: &Options, config: Config) -> Result<Running, String> {
+pub fn serve(o: &Options, mut config: Config) -> Result<Running, String> {
     let session = zenoh::open(zenoh_config(o)?)
         .wait()
         .map_err(|e| format!("zenoh: {e}"))?;
     let keys = Keys::new(&o.prefix);
+    if let Some(id) = config.fleet.as_mut().filter(|id| id.is_empty()) {
+        *id = session.zid().to_string();
+    }
     let (save_every, save_budget) = (config.save_every, config.save_budget);
     let service = Arc::new(Mutex::new(Service::new(config)));
     let stop = Arc::new(AtomicBool::new(false));
@@ -209,6 +217,33 @@ pub fn serve(o: &Options, config: Config) -> Result<Running, String> {
     // Each robot's liveliness token (`<prefix>/<robot>/alive`).
     let alive: Arc<Mutex<HashMap<String, zenoh::liveliness::LivelinessToken>>> = Arc::default();
     let (maker, made) = std::sync::mpsc::channel::<Queued>();
+    // Robots another member now answers: their keys are undeclared by the
+    // timer thread (not in the zenoh callbacks that learn of them).
+    let handed: Arc<Mutex<Vec<String>>> = Arc::default();
+    // In a fleet: a storage of the shared states, and the membership (the
+    // members already there learnt before any frame is answered).
+    let fleet = match service.lock().map(|g| g.fleet().is_some()) {
+        Ok(true) => {
+            let (svc, h) = (service.clone(), handed.clone());
+            let storage = crate::share::storage(&session, &keys, move |state| {
+                let stale = svc.lock().is_ok_and(|mut g| g.on_shared(state));
+                if stale && let Ok(mut h) = h.lock() {
+                    h.push(state.robot.clone());
+                }
+            })?;
+            let h = handed.clone();
+            let membership = crate::share::join(
+                &session,
+                &keys,
+                service.clone(),
+                storage.store.clone(),
+                move |ids| drop(h.lock().map(|mut h| h.extend_from_slice(ids))),
+            )?;
+            Some((storage, membership))
+        }
+        _ => None,
+    };
+    let own_store = fleet.as_ref().map(|(st, _)| st.store.clone());
     {
         let (s, k, svc, stop, links) = (
             session.clone(),
@@ -222,14 +257,35 @@ pub fn serve(o: &Options, config: Config) -> Result<Running, String> {
                 let Ok(q) = made.recv_timeout(Duration::from_millis(50)) else {
                     continue;
                 };
-                // The controller (perhaps a state file) is made outside the
-                // lock; only taking it in and the frame's step hold it.
-                let Ok(m) = svc
+                // The controller (perhaps a state file, or in a fleet the
+                // robot's shared state, fetched from the storages) is made
+                // outside the lock; only taking it in and the frame's step
+                // hold it.
+                let Ok((exists, in_fleet)) = svc
                     .lock()
-                    .map(|mut g| (!g.robots.contains_key(&q.robot)).then(|| g.maker(&q.robot)))
+                    .map(|g| (g.robots.contains_key(&q.robot), g.fleet().is_some()))
                 else {
                     continue;
                 };
+                let shared = (!exists && in_fleet)
+                    .then(|| crate::share::fetch(&s, &k, &q.robot))
+                    .flatten();
+                let Ok(m) = svc.lock().map(|mut g| match (exists, in_fleet) {
+                    (true, _) => Ok(None),
+                    (false, false) => Ok(Some(g.maker(&q.robot))),
+                    // Its old owner still holds it: this frame goes
+                    // unanswered (by either), the next asks again.
+                    (false, true) => match g.claim(&q.robot, shared, q.now) {
+                        Some(m) => Ok(Some(m)),
+                        None => {
+                            g.made(&q.robot);
+                            Err(())
+                        }
+                    },
+                }) else {
+                    continue;
+                };
+                let Ok(m) = m else { continue };
                 let parsed = crate::service::parse(&q.bytes, q.format);
                 let made = m.map(|m| {
                     let decl = parsed.as_ref().ok().and_then(|f| f.layout.clone());
@@ -338,7 +394,7 @@ pub fn serve(o: &Options, config: Config) -> Result<Running, String> {
 
     // Watchdog, status and saves.
     {
-        let (s, k, svc, stop, every, links, alive) = (
+        let (s, k, svc, stop, every, links, alive, handed, own) = (
             session.clone(),
             keys.clone(),
             service.clone(),
@@ -346,6 +402,8 @@ pub fn serve(o: &Options, config: Config) -> Result<Running, String> {
             save_every,
             links.clone(),
             alive.clone(),
+            handed.clone(),
+            own_store.clone(),
         );
         threads.push(std::thread::spawn(move || {
             // Each robot's status goes out once a second, spread over the
@@ -362,7 +420,7 @@ pub fn serve(o: &Options, config: Config) -> Result<Running, String> {
                 // Under the lock only copies are made; the puts and the
                 // files follow after it is released.
                 let save_due = every > 0.0 && now - last_save >= every;
-                let (stops, statuses, snapshots, forgotten) = {
+                let (stops, statuses, snapshots, forgotten, shared) = {
                     let Ok(mut g) = svc.lock() else { continue };
                     // Once a second: robots silent past --forget-after go.
                     let forgotten = if tick == 0 {
@@ -390,6 +448,7 @@ pub fn serve(o: &Options, config: Config) -> Result<Running, String> {
                         statuses,
                         if save_due { g.snapshots() } else { Vec::new() },
                         forgotten,
+                        if save_due { g.to_share() } else { Vec::new() },
                     )
                 };
                 // Ten times a second, outside the frame path and for at most
@@ -451,7 +510,14 @@ pub fn serve(o: &Options, config: Config) -> Result<Running, String> {
                         }
                     }
                 }
-                let (gone, pending) = forgotten;
+                let crate::service::Forgotten {
+                    ids: mut gone,
+                    pending,
+                    released,
+                } = forgotten;
+                if let Ok(mut h) = handed.lock() {
+                    gone.append(&mut h);
+                }
                 if !gone.is_empty()
                     && let (Ok(mut l), Ok(mut a)) = (links.lock(), alive.lock())
                 {
@@ -460,6 +526,10 @@ pub fn serve(o: &Options, config: Config) -> Result<Running, String> {
                         l.remove(id);
                         a.remove(id);
                     }
+                }
+                if let Some(own) = &own {
+                    crate::share::put(&s, &k, own, released);
+                    crate::share::put(&s, &k, own, shared);
                 }
                 if !pending.is_empty() {
                     let (done, r) = save_snapshots(&pending, Duration::from_secs(1));
@@ -499,8 +569,10 @@ pub fn serve(o: &Options, config: Config) -> Result<Running, String> {
         threads,
         service,
         session,
+        keys,
         _sense: sense_subscriber,
         _alive: service_token,
+        fleet,
     })
 }
 
@@ -510,10 +582,38 @@ impl Running {
         self.halt()
     }
 
+    /// End at once, as kill -9 would: no save, and in a fleet no robot let
+    /// go (the other members take them from their last shared states).
+    pub fn kill(mut self) {
+        self.stop.store(true, Ordering::Relaxed);
+        for t in self.threads.drain(..) {
+            let _ = t.join();
+        }
+        self.fleet = None;
+        let _ = self.session.close().wait();
+    }
+
     fn halt(&mut self) -> Result<usize, String> {
         self.stop.store(true, Ordering::Relaxed);
         for t in self.threads.drain(..) {
             let _ = t.join();
+        }
+        // In a fleet, every robot is let go first (the most recently
+        // stepped first, within the save budget), so that its new owner
+        // takes it at once and from its latest state.
+        if let Some((storage, _)) = &self.fleet {
+            let released = self
+                .service
+                .lock()
+                .map(|g| g.release_all())
+                .unwrap_or_default();
+            let start = Instant::now();
+            for state in released {
+                if start.elapsed() >= self.save_budget {
+                    break;
+                }
+                crate::share::put(&self.session, &self.keys, &storage.store, vec![state]);
+            }
         }
         let (n, left) = self
             .service

@@ -2,7 +2,7 @@
 //! (schemars), so that `schemas/*.json` cannot drift from the code: a test
 //! compares the checked-in files with these.
 
-use crate::messages::{Cmd, ErrorMsg, Sense, Status};
+use crate::messages::{Cmd, ErrorMsg, Sense, SharedState, Status};
 use operant_core::{Params, Snapshot};
 
 /// (file name, schema) for each key's payload.
@@ -15,6 +15,10 @@ pub fn all() -> Vec<(&'static str, serde_json::Value)> {
         ("error.schema.json", v(schemars::schema_for!(ErrorMsg))),
         ("state.schema.json", v(schemars::schema_for!(Snapshot))),
         ("params.schema.json", v(schemars::schema_for!(Params))),
+        (
+            "snapshot.schema.json",
+            v(schemars::schema_for!(SharedState)),
+        ),
     ]
 }
 

@@ -2,10 +2,11 @@
 //! counters and watchdog; every input is bytes and the time, every output a
 //! message to publish. The zenoh layer (`net`) is a thin shell around this.
 
+use crate::fleet::Fleet;
 use operant_core::{Controller, Params, SensorLayout, Trainer, Wheels};
 pub use operant_zenoh_wire::Format;
 use operant_zenoh_wire::messages::{
-    Cmd, ErrorMsg, LayoutDecl, Sense, Status, TrainRequest, Training,
+    Cmd, ErrorMsg, LayoutDecl, Sense, SharedState, Status, TrainRequest, Training,
 };
 use std::collections::{BTreeMap, HashMap};
 use std::path::PathBuf;
@@ -33,7 +34,17 @@ pub struct Config {
     /// Seconds the saves on the way out may take at most (the most
     /// recently changed states first; the rest keep their last save).
     pub save_budget: f64,
+    /// Share the robots with the other services of a fleet, under this
+    /// fleet id (empty: the zenoh session's id); None: standalone, every
+    /// robot's frames answered here. See [`crate::fleet`].
+    pub fleet: Option<String>,
 }
+
+/// How long a robot's new owner waits for its old owner, alive, to let it
+/// go (s); past it the new owner takes the robot from its last shared state
+/// (an old owner that never saw the change then drops its copy when it
+/// sees the newer one, [`Service::on_shared`]).
+pub const HANDOFF_WAIT: f64 = 1.5;
 
 impl Default for Config {
     fn default() -> Self {
@@ -46,6 +57,7 @@ impl Default for Config {
             forget_after: 60.0,
             save_every: 10.0,
             save_budget: 5.0,
+            fleet: None,
         }
     }
 }
@@ -79,6 +91,8 @@ pub struct Robot {
     seen: f64,
     /// `frames` at the last save (equal: nothing new to save).
     saved_frames: u64,
+    /// `frames` when its state was last shared with the fleet.
+    shared_frames: u64,
     stale: bool,
     format: Format,
     /// Section 5's protocol, while the service trains this robot, and the
@@ -141,11 +155,29 @@ pub struct Service {
     /// New robots admitted but not made yet, with their frames queued for
     /// the maker (they count toward `max_robots`).
     reserved: HashMap<String, usize>,
+    /// The fleet as this service sees it (None: standalone).
+    fleet: Option<Fleet>,
+    /// Robots this service owns but whose old owner, alive, has not let
+    /// them go yet: since when (s).
+    waiting: HashMap<String, f64>,
+}
+
+/// What forgetting silent robots produced ([`Service::forget`]).
+#[derive(Debug, Default)]
+pub struct Forgotten {
+    /// The robots forgotten.
+    pub ids: Vec<String>,
+    /// Their states to write (with a state directory).
+    pub pending: Vec<Pending>,
+    /// Their states to share, released (in a fleet).
+    pub released: Vec<SharedState>,
 }
 
 /// What making a robot needs ([`Service::maker`]).
 pub struct Maker {
     saved: Option<operant_core::Snapshot>,
+    /// The frames the robot had with that state (a fleet's shared state).
+    frames: u64,
     file: Option<PathBuf>,
     params: Params,
     default_layout: Option<(SensorLayout, Wheels)>,
@@ -181,13 +213,14 @@ impl Maker {
         };
         Ok(Robot {
             ctl,
-            frames: 0,
+            frames: self.frames,
             malformed: 0,
             collisions: 0,
             last_seq: 0,
             last_frame: f64::NAN,
             seen: f64::NAN,
-            saved_frames: 0,
+            saved_frames: self.frames,
+            shared_frames: self.frames,
             stale: false,
             format: Format::Json,
             trainer: None,
@@ -206,6 +239,8 @@ pub enum Admission {
     /// Refused: the service is full with this many robots ([`refusal`]
     /// makes the error, outside the lock).
     Refused(usize),
+    /// Another service of the fleet owns the robot: not answered here.
+    Elsewhere,
 }
 
 /// A state to write.
@@ -225,10 +260,12 @@ impl Service {
     /// A service with no robots yet (states in `state_dir` load on first frame).
     pub fn new(config: Config) -> Self {
         Self {
+            fleet: config.fleet.as_deref().map(Fleet::new),
             config,
             robots: BTreeMap::new(),
             dormant: HashMap::new(),
             reserved: HashMap::new(),
+            waiting: HashMap::new(),
         }
     }
 
@@ -238,6 +275,9 @@ impl Service {
     /// where they arrive, new ones (and frames behind them) are queued for
     /// a maker, and one more than `max_robots` is refused.
     pub fn admit(&mut self, robot: &str) -> Admission {
+        if self.fleet.as_ref().is_some_and(|f| !f.owns(robot)) {
+            return Admission::Elsewhere;
+        }
         if let Some(n) = self.reserved.get_mut(robot) {
             *n += 1;
             return Admission::Queue;
@@ -282,10 +322,11 @@ impl Service {
     /// that learned anything stays in memory until [`Service::written`]
     /// says its file is on disk, so a robot back before that loses nothing;
     /// one that never stepped is dropped.
-    pub fn forget(&mut self, now: f64) -> (Vec<String>, Vec<Pending>) {
+    pub fn forget(&mut self, now: f64) -> Forgotten {
         let t = self.config.forget_after;
+        let mut out = Forgotten::default();
         if t.is_nan() || t == f64::INFINITY {
-            return (Vec::new(), Vec::new());
+            return out;
         }
         let ids: Vec<String> = self
             .robots
@@ -293,7 +334,6 @@ impl Service {
             .filter(|(_, r)| now - r.seen > t)
             .map(|(id, _)| id.clone())
             .collect();
-        let mut pending = Vec::new();
         for id in &ids {
             let Some(r) = self.robots.remove(id) else {
                 continue;
@@ -301,13 +341,17 @@ impl Service {
             if r.frames == 0 {
                 continue;
             }
+            // In a fleet the robot is let go: any service may restore it.
+            if let Some(s) = self.shared_state(id, &r, true) {
+                out.released.push(s);
+            }
             let file = self.state_file(id);
             if file.is_some() && r.frames == r.saved_frames {
                 continue; // its file is current
             }
             let snap = r.ctl.snapshot();
             if let Some(file) = file {
-                pending.push(Pending {
+                out.pending.push(Pending {
                     robot: id.clone(),
                     file,
                     snap: snap.clone(),
@@ -316,7 +360,135 @@ impl Service {
             }
             self.dormant.insert(id.clone(), snap);
         }
-        (ids, pending)
+        out.ids = ids;
+        out
+    }
+
+    /// `r`'s state as the fleet keeps it (None: standalone).
+    fn shared_state(&self, id: &str, r: &Robot, released: bool) -> Option<SharedState> {
+        Some(SharedState {
+            robot: id.to_string(),
+            service: self.fleet.as_ref()?.me().to_string(),
+            frames: r.frames,
+            released,
+            state: r.ctl.snapshot(),
+        })
+    }
+
+    /// The fleet as this service sees it (None: standalone).
+    pub fn fleet(&self) -> Option<&Fleet> {
+        self.fleet.as_ref()
+    }
+
+    /// A fleet member's token appeared (`alive`) or went: the robots this
+    /// service holds but no longer owns are let go, their states released
+    /// for the new owners to take (the caller shares them, then undeclares
+    /// their keys).
+    pub fn member(&mut self, service: &str, alive: bool) -> Vec<SharedState> {
+        let Some(f) = self.fleet.as_mut() else {
+            return Vec::new();
+        };
+        let changed = if alive {
+            f.join(service)
+        } else {
+            f.leave(service)
+        };
+        if !changed {
+            return Vec::new();
+        }
+        let f = f.clone();
+        let gone: Vec<String> = self
+            .robots
+            .keys()
+            .filter(|id| !f.owns(id))
+            .cloned()
+            .collect();
+        self.dormant.retain(|id, _| f.owns(id));
+        self.waiting.retain(|id, _| f.owns(id));
+        gone.iter()
+            .filter_map(|id| {
+                let r = self.robots.remove(id)?;
+                (r.frames > 0).then(|| self.shared_state(id, &r, true))?
+            })
+            .collect()
+    }
+
+    /// What making `robot` needs in a fleet, given the newest state the
+    /// storages hold for it ([`SharedState::newest`]): a maker that
+    /// restores that state, or None while its old owner, alive, still holds
+    /// it (for at most [`HANDOFF_WAIT`] from the first frame that waited;
+    /// the frame is not answered, and the robot's next one asks again).
+    pub fn claim(&mut self, robot: &str, shared: Option<SharedState>, now: f64) -> Option<Maker> {
+        if let (Some(f), Some(s)) = (&self.fleet, &shared)
+            && !s.released
+            && s.service != f.me()
+            && f.is_live(&s.service)
+        {
+            let since = *self.waiting.entry(robot.to_string()).or_insert(now);
+            if now - since < HANDOFF_WAIT {
+                return None;
+            }
+        }
+        self.waiting.remove(robot);
+        let mut m = self.maker(robot);
+        if let Some(s) = shared {
+            m.saved = Some(s.state);
+            m.frames = s.frames;
+        }
+        Some(m)
+    }
+
+    /// Another service shared `s`: a robot held here with fewer frames is
+    /// stale (the other has been answering it, as after a partition heals),
+    /// so it is dropped, and its next frame here, if one comes, restores
+    /// the newer state. True if it was dropped (its keys go too).
+    pub fn on_shared(&mut self, s: &SharedState) -> bool {
+        let Some(f) = &self.fleet else { return false };
+        if s.service == f.me() {
+            return false;
+        }
+        self.dormant.remove(&s.robot);
+        let stale = self
+            .robots
+            .get(&s.robot)
+            .is_some_and(|r| r.frames < s.frames);
+        if stale {
+            self.robots.remove(&s.robot);
+        }
+        stale
+    }
+
+    /// The states that changed since they were last shared, each marked
+    /// shared: the fleet's periodic put (empty when standalone).
+    pub fn to_share(&mut self) -> Vec<SharedState> {
+        let Some(me) = self.fleet.as_ref().map(|f| f.me().to_string()) else {
+            return Vec::new();
+        };
+        self.robots
+            .iter_mut()
+            .filter(|(_, r)| r.frames != r.shared_frames)
+            .map(|(id, r)| {
+                r.shared_frames = r.frames;
+                SharedState {
+                    robot: id.clone(),
+                    service: me.clone(),
+                    frames: r.frames,
+                    released: false,
+                    state: r.ctl.snapshot(),
+                }
+            })
+            .collect()
+    }
+
+    /// Every held robot's state, released, the most recently stepped first
+    /// (on the way out of a fleet; empty when standalone).
+    pub fn release_all(&self) -> Vec<SharedState> {
+        let mut live: Vec<(&String, &Robot)> =
+            self.robots.iter().filter(|(_, r)| r.frames > 0).collect();
+        live.sort_by(|a, b| b.1.last_frame.total_cmp(&a.1.last_frame));
+        live.into_iter()
+            .filter_map(|(id, r)| self.shared_state(id, r, true))
+            .collect()
     }
 
     /// These states are on disk: a live robot's is current until its next
@@ -346,6 +518,7 @@ impl Service {
     pub fn maker(&mut self, id: &str) -> Maker {
         Maker {
             saved: self.dormant.remove(id),
+            frames: 0,
             file: self.state_file(id),
             params: self.config.params.clone(),
             default_layout: self.config.default_layout.clone(),
@@ -514,6 +687,7 @@ impl Service {
             },
             stale: r.stale,
             training: r.training(),
+            service: self.fleet.as_ref().map(|f| f.me().to_string()),
         })
     }
 

@@ -1,7 +1,7 @@
 //! The service without the network: frames, bad input, watchdog, control, persistence.
 
 use operant_zenoh::messages::Sense;
-use operant_zenoh::service::{Answer, Config, Format, Service};
+use operant_zenoh::service::{Admission, Answer, Config, Forgotten, Format, HANDOFF_WAIT, Service};
 
 fn frame(seq: u64, collision: bool) -> Vec<u8> {
     serde_json::to_vec(&Sense {
@@ -377,8 +377,10 @@ fn a_silent_robot_is_forgotten_and_restored_on_its_next_frame_without_a_state_di
         ..Config::default()
     });
     let learned = teach(&mut s, "a", 0.0);
-    assert!(s.forget(4.0).0.is_empty(), "not silent long enough");
-    let (gone, pending) = s.forget(6.0);
+    assert!(s.forget(4.0).ids.is_empty(), "not silent long enough");
+    let Forgotten {
+        ids: gone, pending, ..
+    } = s.forget(6.0);
     assert_eq!((gone, pending.len()), (vec!["a".to_string()], 0));
     assert!(s.robots.is_empty() && s.dormant() == 1, "kept in memory");
     // The slot is free: another robot is served, and refused once it is full.
@@ -412,7 +414,9 @@ fn forgotten_states_go_to_disk_and_a_robot_back_early_loses_nothing() {
     let b = teach(&mut s, "b", 0.0);
     // A robot that never got a frame through: forgotten with nothing kept.
     error_of(s.on_sense("junk", b"{not json", 0.0));
-    let (gone, pending) = s.forget(10.0);
+    let Forgotten {
+        ids: gone, pending, ..
+    } = s.forget(10.0);
     assert_eq!(gone.len(), 3);
     assert_eq!(pending.len(), 2, "only the robots that learned");
     assert_eq!(s.dormant(), 2, "in memory until written");
@@ -457,4 +461,123 @@ fn saves_write_changed_states_newest_first_within_the_budget() {
     // A budget already spent writes nothing and says what is left.
     assert_eq!(s.save_all(std::time::Duration::ZERO), Ok((0, 1)));
     let _ = std::fs::remove_dir_all(&dir);
+}
+
+fn member_of_fleet(id: &str, others: &[&str]) -> Service {
+    let mut s = Service::new(Config {
+        fleet: Some(id.into()),
+        ..Config::default()
+    });
+    for o in others {
+        assert!(s.member(o, true).is_empty(), "nothing held yet");
+    }
+    s
+}
+
+/// The first robot id `owner` owns in a fleet of `members`.
+fn robot_owned_by(owner: &str, members: &[&str]) -> String {
+    let mut f = operant_zenoh::fleet::Fleet::new(members[0]);
+    for m in members {
+        f.join(m);
+    }
+    (0..)
+        .map(|i| format!("r{i}"))
+        .find(|r| f.owner(r) == owner)
+        .unwrap()
+}
+
+#[test]
+fn a_fleet_member_answers_only_its_share_and_lets_a_robot_go_when_a_member_joins() {
+    let (mut a, mut b) = (member_of_fleet("a", &["b"]), member_of_fleet("b", &["a"]));
+    for i in 0..50 {
+        let r = format!("r{i}");
+        let (oa, ob) = (a.admit(&r), b.admit(&r));
+        assert!(
+            (oa == Admission::Elsewhere) != (ob == Admission::Elsewhere),
+            "{r}: {oa:?} and {ob:?}"
+        );
+    }
+    // Alone, a serves x; when b joins and owns x, a lets it go, released,
+    // with its 40 frames, and answers it no more.
+    let x = robot_owned_by("b", &["a", "b"]);
+    let mut alone = member_of_fleet("a", &[]);
+    let learned = teach(&mut alone, &x, 0.0);
+    assert!(
+        alone.to_share().len() == 1 && alone.to_share().is_empty(),
+        "shared once per change"
+    );
+    let released = alone.member("b", true);
+    assert_eq!(released.len(), 1);
+    let r = &released[0];
+    assert!(r.released && r.service == "a" && r.frames == 40 && r.robot == x);
+    assert!(alone.robots.is_empty());
+    assert_eq!(alone.admit(&x), Admission::Elsewhere);
+    // b takes it from that state at once: learning and frame count go on.
+    let m = b
+        .claim(&x, Some(r.clone()), 0.0)
+        .expect("released: taken at once");
+    let made = m.make(None);
+    b.adopt(&x, m, made);
+    assert!(matches!(
+        b.on_sense(&x, &frame(41, false), 0.1),
+        Answer::Cmd(_)
+    ));
+    assert_eq!(b.robots[&x].ctl.state().zm_fear, learned.zm_fear);
+    assert_eq!(b.status(&x, 0.1).unwrap().frames, 41);
+}
+
+#[test]
+fn a_new_owner_waits_for_a_live_holder_to_let_go_but_not_for_a_dead_one() {
+    let x = robot_owned_by("b", &["a", "b"]);
+    let mut a = member_of_fleet("a", &[]);
+    teach(&mut a, &x, 0.0);
+    let held = a.to_share().pop().unwrap();
+    assert!(!held.released);
+    let mut b = member_of_fleet("b", &["a"]);
+    // a is alive and still holds x: b leaves its frames unanswered...
+    assert!(b.claim(&x, Some(held.clone()), 10.0).is_none());
+    assert!(
+        b.claim(&x, Some(held.clone()), 10.0 + HANDOFF_WAIT * 0.9)
+            .is_none()
+    );
+    // ...for at most HANDOFF_WAIT, then takes the last shared state.
+    assert!(
+        b.claim(&x, Some(held.clone()), 10.0 + HANDOFF_WAIT)
+            .is_some()
+    );
+    // A holder that died (its token gone) is not waited for.
+    let mut c = member_of_fleet("b", &["a"]);
+    c.member("a", false);
+    assert!(c.claim(&x, Some(held.clone()), 0.0).is_some());
+    // Nothing shared anywhere: a new robot.
+    assert!(c.claim("fresh", None, 0.0).is_some());
+}
+
+#[test]
+fn a_member_drops_its_copy_of_a_robot_another_has_answered_further() {
+    let mut a = member_of_fleet("a", &[]);
+    teach(&mut a, "y", 0.0);
+    let mut newer = a.release_all().pop().unwrap();
+    assert!(newer.released && newer.frames == 40);
+    // Its own state, or another's with fewer frames: kept.
+    assert!(!a.on_shared(&newer));
+    newer.service = "b".into();
+    newer.frames = 39;
+    assert!(!a.on_shared(&newer) && a.robots.contains_key("y"));
+    // Another's with more frames (it answered y while cut off from a): a's
+    // copy is stale and goes.
+    newer.frames = 90;
+    assert!(a.on_shared(&newer) && !a.robots.contains_key("y"));
+    // A robot forgotten for its silence is let go too.
+    teach(&mut a, "z", 0.0);
+    let f = a.forget(1e3);
+    assert!(
+        f.released
+            .iter()
+            .any(|s| s.robot == "z" && s.released && s.frames == 40)
+    );
+    // Standalone services keep to themselves.
+    let mut solo = Service::new(Config::default());
+    teach(&mut solo, "y", 0.0);
+    assert!(!solo.on_shared(&newer) && solo.to_share().is_empty() && solo.release_all().is_empty());
 }

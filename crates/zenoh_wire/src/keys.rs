@@ -1,4 +1,5 @@
-//! The key space: `<prefix>/<robot>/{sense,cmd,status,state,params,control,alive,error}`.
+//! The key space: `<prefix>/<robot>/{sense,cmd,status,state,params,control,alive,error,snapshot}`,
+//! and the services' own tokens (`<prefix>/@service/alive`, `<prefix>/@fleet/<service>`).
 
 /// Key expressions under one prefix (default `operant`).
 #[derive(Debug, Clone)]
@@ -36,6 +37,23 @@ impl Keys {
     pub fn service_alive(&self) -> String {
         format!("{}/@service/alive", self.prefix)
     }
+
+    /// A fleet member's liveliness token (`<prefix>/@fleet/<service>`): the
+    /// services that share the robots are the live tokens under it.
+    pub fn fleet_member(&self, service: &str) -> String {
+        format!("{}/@fleet/{service}", self.prefix)
+    }
+
+    /// Every fleet member's token (`<prefix>/@fleet/*`).
+    pub fn fleet_members(&self) -> String {
+        format!("{}/@fleet/*", self.prefix)
+    }
+
+    /// The service id in a fleet member's token key.
+    pub fn member_of<'a>(&self, key: &'a str) -> Option<&'a str> {
+        let id = key.strip_prefix(&self.prefix)?.strip_prefix("/@fleet/")?;
+        valid_robot_id(id).then_some(id)
+    }
 }
 
 /// A robot id is one non-empty key chunk without wildcards or `@`.
@@ -46,4 +64,20 @@ pub fn valid_robot_id(id: &str) -> bool {
         && id
             .chars()
             .all(|c| c.is_ascii_alphanumeric() || matches!(c, '-' | '_' | '.'))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn fleet_member_keys_round_trip_and_refuse_other_shapes() {
+        let k = Keys::new("operant/");
+        assert_eq!(k.fleet_member("s1"), "operant/@fleet/s1");
+        assert_eq!(k.member_of(&k.fleet_member("s1")), Some("s1"));
+        assert_eq!(k.member_of("operant/@fleet/a/b"), None);
+        assert_eq!(k.member_of("operant/@fleet/*"), None);
+        assert_eq!(k.member_of("other/@fleet/s1"), None);
+        assert_eq!(k.robot_of(&k.key("r7", "snapshot"), "snapshot"), Some("r7"));
+    }
 }

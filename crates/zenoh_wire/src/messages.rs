@@ -174,6 +174,9 @@ pub struct Status {
     /// The training protocol, while the service trains this robot.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub training: Option<Training>,
+    /// In a fleet, the fleet id of the service that answers the robot.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub service: Option<String>,
 }
 
 /// `<prefix>/<robot>/error`: why a frame was refused.
@@ -184,4 +187,36 @@ pub struct ErrorMsg {
     pub seq: Option<u64>,
     /// What was wrong.
     pub error: String,
+}
+
+/// `<prefix>/<robot>/snapshot`: a robot's learned state as a fleet of
+/// services keeps it in zenoh (put by the service that answers the robot,
+/// every save interval and when it lets the robot go; held by zenoh
+/// storages), so that whichever service owns the robot next restores it.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[cfg_attr(feature = "schemars", derive(schemars::JsonSchema))]
+#[serde(deny_unknown_fields)]
+pub struct SharedState {
+    /// The robot id.
+    pub robot: String,
+    /// The fleet id of the service that put it.
+    pub service: String,
+    /// Frames the robot has had answered in total, across services: of two
+    /// states, the one with more frames is the newer.
+    pub frames: u64,
+    /// The service let the robot go (a hand-off, forgetting it, or its
+    /// shutdown): the robot's owner may take it at once. Not released: the
+    /// service still answers the robot, and a new owner waits for it to let
+    /// go while it is alive.
+    pub released: bool,
+    /// The learned state.
+    pub state: operant_core::Snapshot,
+}
+
+impl SharedState {
+    /// The newest of several copies (storages may hold different ones):
+    /// most frames, and of equal frames a released one.
+    pub fn newest(copies: impl IntoIterator<Item = SharedState>) -> Option<SharedState> {
+        copies.into_iter().max_by_key(|c| (c.frames, c.released))
+    }
 }
