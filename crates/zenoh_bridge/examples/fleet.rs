@@ -9,7 +9,9 @@
 //! `FLEET_CONNECT=ENDPOINT` measures a service in another process instead;
 //! `ECHO=1` measures a plain zenoh echo instead of the service (the baseline:
 //! the same keys and QoS, each frame answered with a command of its `seq`,
-//! no model). Before the fleet starts, `PROBE_S` seconds (5) of an idle
+//! no model). `SERVICES=N`: a router (`operant-zenoh store`'s) between
+//! the robots and N fleet services (`--fleet s0..`), or with `ECHO=1` one
+//! echo, all its clients. Before the fleet starts, `PROBE_S` seconds (5) of an idle
 //! stall probe (a thread sleeping 1 ms at a time) show how often this
 //! machine itself stops a runnable thread for more than 5 ms.
 
@@ -46,10 +48,21 @@ fn stall_probe(seconds: f64) -> (usize, f64, f64) {
     (n, total, max)
 }
 
+fn free_endpoint() -> String {
+    let port = std::net::TcpListener::bind("127.0.0.1:0")
+        .and_then(|l| l.local_addr())
+        .unwrap()
+        .port();
+    format!("tcp/127.0.0.1:{port}")
+}
+
 /// The baseline service: a plain zenoh peer that answers every frame on the
 /// robot's `cmd` key (a publisher declared per robot, Block and express, as
-/// the service's) with a command carrying the frame's `seq`.
-fn echo_loopback() -> (
+/// the service's) with a command carrying the frame's `seq`; it listens on
+/// a loopback port, or connects to `hub`.
+fn echo_loopback(
+    hub: Option<&str>,
+) -> (
     zenoh::Session,
     zenoh::pubsub::Subscriber<()>,
     operant_zenoh::net::Options,
@@ -58,14 +71,16 @@ fn echo_loopback() -> (
     struct Seq {
         seq: u64,
     }
-    let port = std::net::TcpListener::bind("127.0.0.1:0")
-        .and_then(|l| l.local_addr())
-        .unwrap()
-        .port();
-    let endpoint = format!("tcp/127.0.0.1:{port}");
-    let server = operant_zenoh::net::Options {
-        listen: vec![endpoint.clone()],
-        ..Default::default()
+    let endpoint = hub.map_or_else(free_endpoint, str::to_string);
+    let server = match hub {
+        Some(h) => operant_zenoh::net::Options {
+            connect: vec![h.to_string()],
+            ..Default::default()
+        },
+        None => operant_zenoh::net::Options {
+            listen: vec![endpoint.clone()],
+            ..Default::default()
+        },
     };
     let session = zenoh::open(zenoh_config(&server).unwrap()).wait().unwrap();
     // Per robot: its `cmd` publisher and its declared `sense` key (declared
@@ -138,23 +153,58 @@ fn main() {
     // (`operant-zenoh --listen ENDPOINT serve --watchdog 60`) instead of one
     // in this process.
     let echo = std::env::var("ECHO").is_ok_and(|v| v == "1");
+    let services: usize = std::env::var("SERVICES")
+        .ok()
+        .and_then(|v| v.parse().ok())
+        .unwrap_or(0);
     let mut echo_peer = None;
+    let mut hub = None;
     let (running, client) = match std::env::var("FLEET_CONNECT") {
         Ok(e) => (
-            None,
+            Vec::new(),
             operant_zenoh::net::Options {
                 connect: vec![e],
                 ..Default::default()
             },
         ),
+        Err(_) if services > 0 => {
+            let at = free_endpoint();
+            hub = Some(
+                operant_zenoh::share::serve_store(&operant_zenoh::net::Options {
+                    listen: vec![at.clone()],
+                    ..Default::default()
+                })
+                .unwrap(),
+            );
+            let o = operant_zenoh::net::Options {
+                connect: vec![at.clone()],
+                ..Default::default()
+            };
+            let members = if echo {
+                let (s, sub, _) = echo_loopback(Some(&at));
+                echo_peer = Some((s, sub));
+                Vec::new()
+            } else {
+                (0..services)
+                    .map(|i| {
+                        let c = operant_zenoh::service::Config {
+                            fleet: Some(format!("s{i}")),
+                            ..config.clone()
+                        };
+                        operant_zenoh::net::serve(&o, c).unwrap()
+                    })
+                    .collect()
+            };
+            (members, o)
+        }
         Err(_) if echo => {
-            let (s, sub, c) = echo_loopback();
+            let (s, sub, c) = echo_loopback(None);
             echo_peer = Some((s, sub));
-            (None, c)
+            (Vec::new(), c)
         }
         Err(_) => {
             let (r, c) = serve_loopback(config).unwrap();
-            (Some(r), c)
+            (vec![r], c)
         }
     };
     let probe_s: f64 = std::env::var("PROBE_S")
@@ -315,9 +365,14 @@ fn main() {
         joined.load(std::sync::atomic::Ordering::Relaxed),
         warm.as_secs_f64()
     );
+    let what = match (echo, services) {
+        (true, 0) => "plain echo".to_string(),
+        (true, _) => "plain echo through a router".to_string(),
+        (false, 0) => "service".to_string(),
+        (false, n) => format!("{n} fleet services through a router"),
+    };
     println!(
-        "{}: robots {robots} at {hz} Hz for {seconds} s over {sessions} sessions: {frames} frames, {} commands, {} lost; round trip p50 {:.2} ms, p90 {:.2} ms, p99 {:.2} ms, max {:.2} ms; senders at most {:.1} ms late",
-        if echo { "plain echo" } else { "service" },
+        "{what}: robots {robots} at {hz} Hz for {seconds} s over {sessions} sessions: {frames} frames, {} commands, {} lost; round trip p50 {:.2} ms, p90 {:.2} ms, p99 {:.2} ms, max {:.2} ms; senders at most {:.1} ms late",
         r.len(),
         frames - r.len() as u64,
         q(0.5),
@@ -326,8 +381,9 @@ fn main() {
         q(1.0),
         late.as_secs_f64() * 1e3
     );
-    if let Some(r) = running {
+    for r in running {
         r.stop().unwrap();
     }
     drop(echo_peer);
+    drop(hub);
 }
