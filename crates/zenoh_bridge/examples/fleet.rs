@@ -59,9 +59,9 @@ fn free_endpoint() -> String {
 /// The baseline service: a plain zenoh peer that answers every frame on the
 /// robot's `cmd` key (a publisher declared per robot, Block and express, as
 /// the service's) with a command carrying the frame's `seq`; it listens on
-/// a loopback port, or connects to `hub`.
+/// a loopback port, or opens with `hub` (a router's client).
 fn echo_loopback(
-    hub: Option<&str>,
+    hub: Option<&operant_zenoh::net::Options>,
 ) -> (
     zenoh::Session,
     zenoh::pubsub::Subscriber<()>,
@@ -71,12 +71,9 @@ fn echo_loopback(
     struct Seq {
         seq: u64,
     }
-    let endpoint = hub.map_or_else(free_endpoint, str::to_string);
+    let endpoint = hub.map_or_else(free_endpoint, |h| h.connect[0].clone());
     let server = match hub {
-        Some(h) => operant_zenoh::net::Options {
-            connect: vec![h.to_string()],
-            ..Default::default()
-        },
+        Some(h) => h.clone(),
         None => operant_zenoh::net::Options {
             listen: vec![endpoint.clone()],
             ..Default::default()
@@ -176,12 +173,27 @@ fn main() {
                 })
                 .unwrap(),
             );
+            // Members (and the echo) are zenoh clients of the router, as in
+            // a deployment (docs/zenoh.md), with the service's queue
+            // (`MEMBER_MODE=peer`: peers).
+            let cfg =
+                std::env::temp_dir().join(format!("operant-fleet-{}.json5", std::process::id()));
+            let mode = std::env::var("MEMBER_MODE").unwrap_or_else(|_| "client".into());
+            std::fs::write(
+                &cfg,
+                format!(
+                    "{{ mode: \"{mode}\", scouting: {{ multicast: {{ enabled: false }} }}, \
+                     transport: {{ link: {{ tx: {{ queue: {{ size: {{ data: 16 }} }} }} }} }} }}"
+                ),
+            )
+            .unwrap();
             let o = operant_zenoh::net::Options {
                 connect: vec![at.clone()],
+                config_file: Some(cfg),
                 ..Default::default()
             };
             let members = if echo {
-                let (s, sub, _) = echo_loopback(Some(&at));
+                let (s, sub, _) = echo_loopback(Some(&o));
                 echo_peer = Some((s, sub));
                 Vec::new()
             } else {
@@ -195,7 +207,11 @@ fn main() {
                     })
                     .collect()
             };
-            (members, o)
+            let robots_side = operant_zenoh::net::Options {
+                connect: vec![at],
+                ..Default::default()
+            };
+            (members, robots_side)
         }
         Err(_) if echo => {
             let (s, sub, c) = echo_loopback(None);
@@ -239,20 +255,24 @@ fn main() {
         })
     };
     std::thread::sleep(Duration::from_millis(500));
-    // Warm-up, not measured: every robot joins with one frame (seq 0), and the
-    // run starts once the service has answered them all (a fleet comes up
-    // over time; zenoh's declarations for a new robot cost more than its frames).
+    // Warm-up, not measured: every robot joins with two frames (seq 0, the
+    // second once the first is answered: the service makes a robot on its
+    // first frame and declares its keys on its second), and the run starts
+    // once the service has answered them all (a fleet comes up over time;
+    // zenoh's declarations for a new robot cost more than its frames).
     let barrier = Arc::new(std::sync::Barrier::new(sessions + 1));
+    let second = Arc::new(std::sync::Barrier::new(sessions + 1));
     let go = Arc::new(std::sync::OnceLock::<Instant>::new());
     let period = Duration::from_secs_f64(1.0 / hz);
     let ticks = (seconds * hz) as u64;
     let per = robots.div_ceil(sessions);
     let threads: Vec<_> = (0..sessions)
         .map(|k| {
-            let (client, sent, barrier, go, on_cmd) = (
+            let (client, sent, barrier, second, go, on_cmd) = (
                 client.clone(),
                 Arc::clone(&sent),
                 Arc::clone(&barrier),
+                Arc::clone(&second),
                 Arc::clone(&go),
                 Arc::clone(&on_cmd),
             );
@@ -294,11 +314,17 @@ fn main() {
                     collision: Some(seq.is_multiple_of(40)),
                     ..Sense::default()
                 };
-                for p in &pubs {
-                    p.put(serde_json::to_vec(&frame(0)).unwrap())
-                        .wait()
-                        .unwrap();
-                }
+                let join = || {
+                    for p in &pubs {
+                        p.put(serde_json::to_vec(&frame(0)).unwrap())
+                            .wait()
+                            .unwrap();
+                    }
+                };
+                join();
+                barrier.wait();
+                second.wait();
+                join();
                 barrier.wait();
                 let start = *go.wait();
                 let mut late = Duration::ZERO;
@@ -337,12 +363,40 @@ fn main() {
             })
         })
         .collect();
-    barrier.wait();
     let t = Instant::now();
-    while joined.load(std::sync::atomic::Ordering::Relaxed) < robots
-        && t.elapsed() < Duration::from_secs(120)
-    {
-        std::thread::sleep(Duration::from_millis(50));
+    for round in 1..=2 {
+        barrier.wait();
+        while joined.load(std::sync::atomic::Ordering::Relaxed) < round * robots
+            && t.elapsed() < Duration::from_secs(120)
+        {
+            std::thread::sleep(Duration::from_millis(50));
+        }
+        if round == 1 {
+            second.wait();
+        }
+    }
+    // ...and, for the service, once every robot is announced (its
+    // liveliness token, declared off the frame path), so that no joining
+    // work is left in the measured run.
+    if !echo {
+        let watcher = zenoh::open(zenoh_config(&client).unwrap()).wait().unwrap();
+        while t.elapsed() < Duration::from_secs(120) {
+            // A channel with room for every reply: replies already known
+            // locally are sent during the get itself, and zenoh's default
+            // (256) would block it on its own caller.
+            let tokens = watcher
+                .liveliness()
+                .get("operant/*/alive")
+                .with(zenoh::handlers::FifoChannel::new(2 * robots + 16))
+                .timeout(Duration::from_secs(5))
+                .wait()
+                .unwrap();
+            if std::iter::from_fn(|| tokens.recv().ok()).count() >= robots {
+                break;
+            }
+            std::thread::sleep(Duration::from_millis(200));
+        }
+        let _ = watcher.close().wait();
     }
     let warm = t.elapsed();
     let _ = go.set(Instant::now() + Duration::from_millis(200));
@@ -361,8 +415,8 @@ fn main() {
         }
     };
     println!(
-        "warm-up: {} of {robots} robots answered in {:.1} s",
-        joined.load(std::sync::atomic::Ordering::Relaxed),
+        "warm-up: {} of {robots} robots answered twice (and announced) in {:.1} s",
+        joined.load(std::sync::atomic::Ordering::Relaxed) / 2,
         warm.as_secs_f64()
     );
     let what = match (echo, services) {

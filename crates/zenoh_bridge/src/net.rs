@@ -79,14 +79,48 @@ struct Queued {
 /// The robots whose keys are declared (see [`RobotKeys`]).
 type Links = Mutex<HashMap<String, Arc<RobotKeys>>>;
 
+/// Robots another fleet member answers, as this one hears their frames:
+/// seen once, or their `sense` key declared here on their second frame, so
+/// that zenoh caches the route of each of their frames instead of matching
+/// it against every resource (with two members, that matching outran the
+/// frames of 1,000 robots). At most [`FOREIGN_MAX`] of each, so a flood of
+/// ids cannot grow it without bound.
+#[derive(Default)]
+struct Foreign {
+    seen: std::collections::HashSet<String>,
+    declared: HashMap<String, KeyExpr<'static>>,
+}
+
+/// The bound on [`Foreign`]'s sets.
+const FOREIGN_MAX: usize = 20_000;
+
+impl Foreign {
+    fn heard(&mut self, s: &zenoh::Session, k: &Keys, robot: &str) {
+        if self.declared.contains_key(robot) {
+            return;
+        }
+        if self.seen.remove(robot) {
+            if self.declared.len() < FOREIGN_MAX
+                && let Ok(ke) = s.declare_keyexpr(k.key(robot, "sense")).wait()
+            {
+                self.declared.insert(robot.to_string(), ke);
+            }
+        } else if self.seen.len() < FOREIGN_MAX {
+            self.seen.insert(robot.to_string());
+        }
+    }
+}
+
 /// One sense sample: a live robot's is answered here, in zenoh's receive
 /// task; a new robot's is queued for the maker thread, so that the making of
 /// thousands of new robots never delays a refusal or a live robot.
+#[allow(clippy::too_many_arguments)]
 fn on_sense(
     s: &zenoh::Session,
     k: &Keys,
     svc: &Mutex<Service>,
     links: &Links,
+    foreign: &Mutex<Foreign>,
     maker: &std::sync::mpsc::Sender<Queued>,
     sample: &zenoh::sample::Sample,
     now: f64,
@@ -110,14 +144,25 @@ fn on_sense(
                 .lock()
                 .map(|mut g| g.on_parsed(robot, parsed, format, now))
             {
-                answer_robot(s, k, links, robot, answer, format);
+                // A robot's second frame (its first came through the maker)
+                // declares its keys here, before its answer: a put on an
+                // undeclared key is matched against every resource, a cost
+                // that grows with the fleet and, for a thousand robots
+                // joining at once, outruns their frames. One-frame ids (a
+                // flood) never get here.
+                let declared = declared_keys(s, k, links, robot);
+                answer_robot(s, k, declared, robot, answer, format);
             }
         }
         Admission::Refused(served) => {
             let e = crate::service::refusal(robot, served, &crate::service::parse(&bytes, format));
             put_as(s, &k.key(robot, "error"), &e, format);
         }
-        Admission::Elsewhere => {}
+        Admission::Elsewhere => {
+            if let Ok(mut f) = foreign.lock() {
+                f.heard(s, k, robot);
+            }
+        }
         Admission::Queue => {
             let _ = maker.send(Queued {
                 robot: robot.to_string(),
@@ -129,25 +174,44 @@ fn on_sense(
     }
 }
 
-/// Publish a frame's answer: on the robot's declared `cmd` publisher if it
-/// has one (taken out of the map, so that no lock is held while a put with
-/// congestion control Block waits for the link's queue), else a plain put.
-fn answer_robot(
+/// A live robot's declared keys, declared now if they are not yet (taken
+/// out of the map, so that no lock is held while a put with congestion
+/// control Block waits for the link's queue).
+fn declared_keys(
     s: &zenoh::Session,
     k: &Keys,
     links: &Links,
+    robot: &str,
+) -> Option<Arc<RobotKeys>> {
+    let known = links.lock().ok()?.get(robot).cloned();
+    known.or_else(|| match RobotKeys::declare(s, k, robot) {
+        Ok(r) => {
+            let r = Arc::new(r);
+            links.lock().ok()?.insert(robot.to_string(), r.clone());
+            Some(r)
+        }
+        Err(e) => {
+            eprintln!("operant-zenoh: declaring {robot}'s keys: {e}");
+            None
+        }
+    })
+}
+
+/// Publish a frame's answer: on the robot's declared `cmd` publisher if it
+/// has one, else a plain put.
+fn answer_robot(
+    s: &zenoh::Session,
+    k: &Keys,
+    declared: Option<Arc<RobotKeys>>,
     robot: &str,
     answer: Answer,
     format: Format,
 ) {
     match answer {
-        Answer::Cmd(c) => {
-            let declared = links.lock().ok().and_then(|l| l.get(robot).cloned());
-            match (declared, format.encode(&c)) {
-                (Some(r), Ok(bytes)) => drop(r.cmd.put(bytes).encoding(format.encoding()).wait()),
-                _ => put_as(s, &k.key(robot, "cmd"), &c, format),
-            }
-        }
+        Answer::Cmd(c) => match (declared, format.encode(&c)) {
+            (Some(r), Ok(bytes)) => drop(r.cmd.put(bytes).encoding(format.encoding()).wait()),
+            _ => put_as(s, &k.key(robot, "cmd"), &c, format),
+        },
         Answer::Error(e) => put_as(s, &k.key(robot, "error"), &e, format),
     }
 }
@@ -302,7 +366,8 @@ pub fn serve(o: &Options, mut config: Config) -> Result<Running, String> {
                 }) else {
                     continue;
                 };
-                answer_robot(&s, &k, &links, &q.robot, answer, q.format);
+                let declared = links.lock().ok().and_then(|l| l.get(&q.robot).cloned());
+                answer_robot(&s, &k, declared, &q.robot, answer, q.format);
             }
         }));
     }
@@ -314,12 +379,13 @@ pub fn serve(o: &Options, mut config: Config) -> Result<Running, String> {
             stop.clone(),
             links.clone(),
         );
+        let foreign = Mutex::new(Foreign::default());
         session
             .declare_subscriber(keys.all("sense"))
             .callback(move |sample| {
                 if !stop.load(Ordering::Relaxed) {
                     let now = t0.elapsed().as_secs_f64();
-                    on_sense(&s, &k, &svc, &links, &maker, &sample, now);
+                    on_sense(&s, &k, &svc, &links, &foreign, &maker, &sample, now);
                 }
             })
             .wait()
@@ -452,9 +518,10 @@ pub fn serve(o: &Options, mut config: Config) -> Result<Running, String> {
                     )
                 };
                 // Ten times a second, outside the frame path and for at most
-                // 20 ms: a robot's liveliness token once it has a frame, its
-                // key expressions and publishers once it has settled in (10
-                // frames).
+                // 20 ms, keys first (they are what the frame path needs): a
+                // robot's key expressions and publishers, if its second frame
+                // did not declare them, and its liveliness token once it has
+                // a frame (in a burst of new ids, once it has a second one).
                 if tick.is_multiple_of(5) {
                     let spent = Instant::now();
                     let budget = Duration::from_millis(20);
@@ -464,9 +531,9 @@ pub fn serve(o: &Options, mut config: Config) -> Result<Running, String> {
                                 {
                                     // Robots joining one by one are announced
                                     // at once; a burst of new ids (more than
-                                    // 64 waiting) only as each settles in:
-                                    // declaring thousands of tokens while
-                                    // their frames still arrive stalls zenoh.
+                                    // 64 waiting) only as each sends a second
+                                    // frame: declaring thousands of tokens
+                                    // for one-frame ids stalls zenoh.
                                     let fresh: Vec<String> = g
                                         .settled(1)
                                         .filter(|id| !a.contains_key(*id))
@@ -476,14 +543,14 @@ pub fn serve(o: &Options, mut config: Config) -> Result<Running, String> {
                                     if fresh.len() <= 64 {
                                         fresh
                                     } else {
-                                        g.settled(10)
+                                        g.settled(2)
                                             .filter(|id| !a.contains_key(*id))
                                             .take(200)
                                             .cloned()
                                             .collect()
                                     }
                                 },
-                                g.settled(10)
+                                g.settled(2)
                                     .filter(|id| !l.contains_key(*id))
                                     .take(200)
                                     .cloned()
@@ -491,15 +558,6 @@ pub fn serve(o: &Options, mut config: Config) -> Result<Running, String> {
                             ),
                             _ => Default::default(),
                         };
-                    for id in new {
-                        if spent.elapsed() > budget {
-                            break;
-                        }
-                        match s.liveliness().declare_token(k.key(&id, "alive")).wait() {
-                            Ok(t) => drop(alive.lock().map(|mut a| a.insert(id, t))),
-                            Err(e) => eprintln!("operant-zenoh: {id}'s liveliness token: {e}"),
-                        }
-                    }
                     for id in settled {
                         if spent.elapsed() > budget {
                             break;
@@ -507,6 +565,15 @@ pub fn serve(o: &Options, mut config: Config) -> Result<Running, String> {
                         match RobotKeys::declare(&s, &k, &id) {
                             Ok(r) => drop(links.lock().map(|mut l| l.insert(id, Arc::new(r)))),
                             Err(e) => eprintln!("operant-zenoh: declaring {id}'s keys: {e}"),
+                        }
+                    }
+                    for id in new {
+                        if spent.elapsed() > budget {
+                            break;
+                        }
+                        match s.liveliness().declare_token(k.key(&id, "alive")).wait() {
+                            Ok(t) => drop(alive.lock().map(|mut a| a.insert(id, t))),
+                            Err(e) => eprintln!("operant-zenoh: {id}'s liveliness token: {e}"),
                         }
                     }
                 }

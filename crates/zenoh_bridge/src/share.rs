@@ -113,13 +113,15 @@ pub fn put(s: &zenoh::Session, keys: &Keys, own: &Mutex<Store>, states: Vec<Shar
 /// The newest state the storages hold for `robot` (every storage's copy,
 /// [`SharedState::newest`]); None if none holds one or none answered.
 pub fn fetch(s: &zenoh::Session, keys: &Keys, robot: &str) -> Option<SharedState> {
-    let replies = s
-        .get(keys.key(robot, "snapshot"))
+    let (tx, replies) = std::sync::mpsc::channel();
+    s.get(keys.key(robot, "snapshot"))
         .consolidation(ConsolidationMode::None)
         .timeout(FETCH_TIMEOUT)
+        .callback(move |r| drop(tx.send(r)))
         .wait()
         .ok()?;
     let mut copies = Vec::new();
+    // Until the query ends (zenoh drops the callback, and with it `tx`).
     while let Ok(r) = replies.recv() {
         if let Ok(sample) = r.result()
             && let Some(state) = decode(&sample.payload().to_bytes())
@@ -155,10 +157,14 @@ pub fn join(
         .ok()
         .and_then(|g| g.fleet().map(|f| f.me().to_string()))
         .ok_or("not a fleet service")?;
-    let replies = s
-        .liveliness()
+    // Replies into an unbounded channel: those zenoh already knows are sent
+    // during the get itself, and a bounded one (its default holds 256)
+    // full of them would block the get on its own caller.
+    let (tx, replies) = std::sync::mpsc::channel();
+    s.liveliness()
         .get(keys.fleet_members())
         .timeout(FETCH_TIMEOUT)
+        .callback(move |r| drop(tx.send(r)))
         .wait()
         .map_err(|e| format!("asking for the fleet's members: {e}"))?;
     while let Ok(r) = replies.recv() {
