@@ -4,6 +4,7 @@ import functools
 import json
 import os
 import pathlib
+import signal
 import socket
 import subprocess
 
@@ -85,3 +86,16 @@ def operant_cli():
         return json.loads(out.stdout)
 
     return run
+
+
+def stop_all(procs):
+    """SIGTERM every process still running (each saves or lets go of what
+    it holds), then wait for each, killing one that takes over 15 s."""
+    for p in procs.values():
+        if p.poll() is None:
+            p.send_signal(signal.SIGTERM)
+    for p in procs.values():
+        try:
+            p.wait(timeout=15)
+        except subprocess.TimeoutExpired:
+            p.kill()

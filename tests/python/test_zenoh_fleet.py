@@ -17,7 +17,7 @@ import jsonschema
 import pytest
 import zenoh
 
-from conftest import ROOT, cargo_bin, free_port
+from conftest import ROOT, cargo_bin, free_port, stop_all
 
 ROBOTS = [f"bot{i}" for i in range(48)]
 HZ = 20.0
@@ -141,6 +141,13 @@ def statuses_name_owners(robots, live, since):
     ) and all(robots.last.get(r, 0) > since for r in ROBOTS)
 
 
+def latest_statuses(robots):
+    """Each robot's latest status after a little over one status period."""
+    time.sleep(1.2)
+    with robots.lock:
+        return dict(robots.status)
+
+
 @pytest.fixture
 def fleet(tmp_path):
     exe = str(cargo_bin("operant-zenoh"))
@@ -163,14 +170,7 @@ def fleet(tmp_path):
         spawn(sid, ["--config", str(cfg), "serve", "--fleet", sid, "--save-every", str(SAVE_EVERY)])
     time.sleep(1.0)
     yield procs, (pa, pb), tmp_path
-    for p in procs.values():
-        if p.poll() is None:
-            p.send_signal(signal.SIGTERM)
-    for p in procs.values():
-        try:
-            p.wait(timeout=15)
-        except subprocess.TimeoutExpired:
-            p.kill()
+    stop_all(procs)
 
 
 def test_a_fleet_of_processes_shares_robots_and_survives_kill_9_of_a_service_and_a_router(fleet):
@@ -199,9 +199,7 @@ def test_a_fleet_of_processes_shares_robots_and_survives_kill_9_of_a_service_and
         live = {"s1", "s3"}
         t = time.monotonic()
         wait_for("statuses from the new owners", lambda: statuses_name_owners(robots, live, t), 5)
-        time.sleep(1.2)
-        with robots.lock:
-            st = dict(robots.status)
+        st = latest_statuses(robots)
         for r in victims:
             status, heard_then = st[r]
             # Frames the new owner restored: its count less those answered
@@ -216,9 +214,7 @@ def test_a_fleet_of_processes_shares_robots_and_survives_kill_9_of_a_service_and
         procs["store_a"].wait()
         t = time.monotonic()
         wait_for("every robot answered through router B", lambda: statuses_name_owners(robots, live, t), 20)
-        time.sleep(1.2)
-        with robots.lock:
-            st = dict(robots.status)
+        st = latest_statuses(robots)
         for r in ROBOTS:
             status, heard_then = st[r]
             assert status["frames"] >= heard_then - 2 * SAVE_EVERY * HZ - 6, (r, status["frames"], heard_then)
@@ -241,9 +237,7 @@ def test_a_fleet_of_processes_shares_robots_and_survives_kill_9_of_a_service_and
         t = time.monotonic()
         wait_for("one owner per robot after the heal", lambda: statuses_name_owners(robots, live, t), 20)
         healed = time.monotonic() - t
-        time.sleep(1.2)
-        with robots.lock:
-            st = dict(robots.status)
+        st = latest_statuses(robots)
         for r in ROBOTS:
             status, heard_then = st[r]
             assert status["service"] == owner(r, live)

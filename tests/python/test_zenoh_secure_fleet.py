@@ -14,7 +14,7 @@ import time
 import pytest
 import zenoh
 
-from conftest import ROOT, cargo_bin, free_port
+from conftest import ROOT, cargo_bin, free_port, stop_all
 from test_zenoh_fleet import owner
 
 SECURE = ROOT / "crates" / "zenoh_bridge" / "config" / "secure"
@@ -70,14 +70,7 @@ def secured_fleet(tmp_path):
     try:
         yield procs, open_session
     finally:
-        for p in procs.values():
-            if p.poll() is None:
-                p.send_signal(signal.SIGTERM)
-        for p in procs.values():
-            try:
-                p.wait(timeout=15)
-            except subprocess.TimeoutExpired:
-                p.kill()
+        stop_all(procs)
 
 
 def frame(seq):
