@@ -17,8 +17,9 @@ fi
 # openssl for the certificates of the TLS + access-control test
 # (tests/python/test_zenoh_secure.py, crates/zenoh_bridge/config/secure/make-certs.sh),
 # python3-enki2 (the Enki simulator, for the system python) and python3-venv
-# for tests/enki.
-DEBS=(libclang-dev openssl python3-enki2 python3-venv)
+# for tests/enki, iproute2 (`ip netns`, veth) for the fleet test across
+# network namespaces (tests/python/test_zenoh_fleet_netns.py).
+DEBS=(libclang-dev openssl python3-enki2 python3-venv iproute2)
 if [ ${#DEBS[@]} -gt 0 ]; then
   missing=()
   for p in "${DEBS[@]}"; do dpkg -s "$p" >/dev/null 2>&1 || missing+=("$p"); done

@@ -15,7 +15,7 @@ import pytest
 import zenoh
 
 from conftest import ROOT, cargo_bin, free_port, stop_all
-from test_zenoh_fleet import owner
+from fleet_common import owner
 
 SECURE = ROOT / "crates" / "zenoh_bridge" / "config" / "secure"
 

@@ -5,7 +5,7 @@
 
 use crate::service::{Admission, Answer, Config, Service, save_snapshots};
 use crate::share::{Membership, Storage};
-use operant_zenoh_wire::messages::Cmd;
+use operant_zenoh_wire::messages::{Cmd, SharedState};
 pub use operant_zenoh_wire::options::{Options, zenoh_config};
 use operant_zenoh_wire::{Format, Keys};
 use std::collections::HashMap;
@@ -93,6 +93,9 @@ struct Foreign {
 
 /// The bound on [`Foreign`]'s sets.
 const FOREIGN_MAX: usize = 20_000;
+
+/// New robots made (and in a fleet, their shared states fetched) together.
+const MAKE_BATCH: usize = 512;
 
 impl Foreign {
     fn heard(&mut self, s: &zenoh::Session, k: &Keys, robot: &str) {
@@ -195,6 +198,57 @@ fn declared_keys(
             None
         }
     })
+}
+
+/// A new robot's first frame, off the receive path: its controller made
+/// (from its state file, or in a fleet from `shared`, the newest shared
+/// state fetched) outside the lock; only taking it in and the frame's step
+/// hold it. In a fleet, a robot its old owner still holds is not answered
+/// (by either): its next frame asks again.
+fn make_and_answer(
+    s: &zenoh::Session,
+    k: &Keys,
+    svc: &Mutex<Service>,
+    links: &Links,
+    q: Queued,
+    shared: Option<SharedState>,
+) {
+    let Ok(m) =
+        svc.lock().map(
+            |mut g| match (g.robots.contains_key(&q.robot), g.fleet().is_some()) {
+                (true, _) => Ok(None),
+                (false, false) => Ok(Some(g.maker(&q.robot))),
+                (false, true) => match g.claim(&q.robot, shared, q.now) {
+                    Some(m) => Ok(Some(m)),
+                    None => {
+                        g.made(&q.robot);
+                        Err(())
+                    }
+                },
+            },
+        )
+    else {
+        return;
+    };
+    let Ok(m) = m else { return };
+    let parsed = crate::service::parse(&q.bytes, q.format);
+    let made = m.map(|m| {
+        let decl = parsed.as_ref().ok().and_then(|f| f.layout.clone());
+        let r = m.make(decl.as_ref());
+        (m, r)
+    });
+    let Ok(answer) = svc.lock().map(|mut g| {
+        if let Some((m, r)) = made {
+            g.adopt(&q.robot, m, r);
+        }
+        let a = g.on_parsed(&q.robot, parsed, q.format, q.now);
+        g.made(&q.robot);
+        a
+    }) else {
+        return;
+    };
+    let declared = links.lock().ok().and_then(|l| l.get(&q.robot).cloned());
+    answer_robot(s, k, declared, &q.robot, answer, q.format);
 }
 
 /// Publish a frame's answer: on the robot's declared `cmd` publisher if it
@@ -318,56 +372,46 @@ pub fn serve(o: &Options, mut config: Config) -> Result<Running, String> {
         );
         threads.push(std::thread::spawn(move || {
             while !stop.load(Ordering::Relaxed) {
-                let Ok(q) = made.recv_timeout(Duration::from_millis(50)) else {
+                let Ok(first) = made.recv_timeout(Duration::from_millis(50)) else {
                     continue;
                 };
-                // The controller (perhaps a state file, or in a fleet the
-                // robot's shared state, fetched from the storages) is made
-                // outside the lock; only taking it in and the frame's step
-                // hold it.
-                let Ok((exists, in_fleet)) = svc
-                    .lock()
-                    .map(|g| (g.robots.contains_key(&q.robot), g.fleet().is_some()))
-                else {
-                    continue;
-                };
-                let shared = (!exists && in_fleet)
-                    .then(|| crate::share::fetch(&s, &k, &q.robot))
-                    .flatten();
-                let Ok(m) = svc.lock().map(|mut g| match (exists, in_fleet) {
-                    (true, _) => Ok(None),
-                    (false, false) => Ok(Some(g.maker(&q.robot))),
-                    // Its old owner still holds it: this frame goes
-                    // unanswered (by either), the next asks again.
-                    (false, true) => match g.claim(&q.robot, shared, q.now) {
-                        Some(m) => Ok(Some(m)),
-                        None => {
-                            g.made(&q.robot);
-                            Err(())
-                        }
-                    },
+                // Every robot waiting now, in one batch: in a fleet their
+                // shared states are fetched together, one round trip for
+                // all (a member taking over hundreds of robots, or a
+                // fleet's first frames, would otherwise wait one per robot).
+                let mut batch = vec![first];
+                while batch.len() < MAKE_BATCH
+                    && let Ok(q) = made.try_recv()
+                {
+                    batch.push(q);
+                }
+                let Ok(known) = svc.lock().map(|g| {
+                    let fleet = g.fleet().is_some();
+                    batch
+                        .iter()
+                        .map(|q| (g.robots.contains_key(&q.robot), fleet))
+                        .collect::<Vec<_>>()
                 }) else {
                     continue;
                 };
-                let Ok(m) = m else { continue };
-                let parsed = crate::service::parse(&q.bytes, q.format);
-                let made = m.map(|m| {
-                    let decl = parsed.as_ref().ok().and_then(|f| f.layout.clone());
-                    let r = m.make(decl.as_ref());
-                    (m, r)
-                });
-                let Ok(answer) = svc.lock().map(|mut g| {
-                    if let Some((m, r)) = made {
-                        g.adopt(&q.robot, m, r);
-                    }
-                    let a = g.on_parsed(&q.robot, parsed, q.format, q.now);
-                    g.made(&q.robot);
-                    a
-                }) else {
-                    continue;
-                };
-                let declared = links.lock().ok().and_then(|l| l.get(&q.robot).cloned());
-                answer_robot(&s, &k, declared, &q.robot, answer, q.format);
+                // Each robot once (a robot's later frames wait behind its first).
+                let mut wanted: Vec<&str> = batch
+                    .iter()
+                    .zip(&known)
+                    .filter(|(_, (exists, in_fleet))| !exists && *in_fleet)
+                    .map(|(q, _)| q.robot.as_str())
+                    .collect();
+                wanted.sort_unstable();
+                wanted.dedup();
+                let mut fetched: HashMap<String, Option<SharedState>> = HashMap::new();
+                if !wanted.is_empty() {
+                    let states = crate::share::fetch_many(&s, &k, &wanted);
+                    fetched.extend(wanted.iter().map(|r| r.to_string()).zip(states));
+                }
+                for q in batch {
+                    let shared = fetched.get_mut(&q.robot).and_then(Option::take);
+                    make_and_answer(&s, &k, &svc, &links, q, shared);
+                }
             }
         }));
     }

@@ -58,9 +58,18 @@ pub fn storage(
     let queryable = s
         .declare_queryable(all)
         .callback(move |query| {
-            // Copies under the lock, replies after it.
-            let replies: Vec<(String, Vec<u8>)> = match st.lock() {
-                Ok(g) => g
+            // Copies under the lock, replies after it. A get of one robot
+            // (what members send) is a lookup; only wildcards scan.
+            let one = k.robot_of(query.key_expr().as_str(), "snapshot");
+            let replies: Vec<(String, Vec<u8>)> = match (st.lock(), one) {
+                (Ok(g), Some(robot)) => g
+                    .get(robot)
+                    .and_then(|state| {
+                        Some((k.key(robot, "snapshot"), serde_json::to_vec(state).ok()?))
+                    })
+                    .into_iter()
+                    .collect(),
+                (Ok(g), None) => g
                     .all()
                     .filter_map(|state| {
                         let key = k.key(&state.robot, "snapshot");
@@ -69,7 +78,7 @@ pub fn storage(
                         Some((key, serde_json::to_vec(state).ok()?))
                     })
                     .collect(),
-                Err(_) => Vec::new(),
+                (Err(_), _) => Vec::new(),
             };
             for (key, bytes) in replies {
                 let _ = query
@@ -113,24 +122,37 @@ pub fn put(s: &zenoh::Session, keys: &Keys, own: &Mutex<Store>, states: Vec<Shar
 /// The newest state the storages hold for `robot` (every storage's copy,
 /// [`SharedState::newest`]); None if none holds one or none answered.
 pub fn fetch(s: &zenoh::Session, keys: &Keys, robot: &str) -> Option<SharedState> {
+    fetch_many(s, keys, &[robot]).pop().flatten()
+}
+
+/// [`fetch`] for several robots at once: every get is sent before any
+/// reply is awaited, so a batch costs one round trip, not one per robot
+/// (the robots a member takes over on a death, or a fleet's first frames).
+/// One answer per robot, in order.
+pub fn fetch_many(s: &zenoh::Session, keys: &Keys, robots: &[&str]) -> Vec<Option<SharedState>> {
     let (tx, replies) = std::sync::mpsc::channel();
-    s.get(keys.key(robot, "snapshot"))
-        .consolidation(ConsolidationMode::None)
-        .timeout(FETCH_TIMEOUT)
-        .callback(move |r| drop(tx.send(r)))
-        .wait()
-        .ok()?;
-    let mut copies = Vec::new();
-    // Until the query ends (zenoh drops the callback, and with it `tx`).
-    while let Ok(r) = replies.recv() {
+    for (i, robot) in robots.iter().enumerate() {
+        let tx = tx.clone();
+        // A get that cannot be sent has no replies: its robot gets None.
+        let _ = s
+            .get(keys.key(robot, "snapshot"))
+            .consolidation(ConsolidationMode::None)
+            .timeout(FETCH_TIMEOUT)
+            .callback(move |r| drop(tx.send((i, r))))
+            .wait();
+    }
+    drop(tx);
+    let mut copies: Vec<Vec<SharedState>> = robots.iter().map(|_| Vec::new()).collect();
+    // Until every query ends (zenoh drops each callback, and with it its `tx`).
+    while let Ok((i, r)) = replies.recv() {
         if let Ok(sample) = r.result()
             && let Some(state) = decode(&sample.payload().to_bytes())
-            && state.robot == robot
+            && state.robot == robots[i]
         {
-            copies.push(state);
+            copies[i].push(state);
         }
     }
-    SharedState::newest(copies)
+    copies.into_iter().map(SharedState::newest).collect()
 }
 
 /// A member's declarations: its token and its watch on the others'.

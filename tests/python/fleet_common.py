@@ -1,0 +1,213 @@
+"""What the fleet tests (issue 20) share: who owns a robot, computed here
+independently of the Rust code (rendezvous hashing, FNV-1a + SplitMix64),
+zenoh configs for routers and members, and the robots: frames at 20 Hz,
+every command heard by (robot, seq), each robot's latest status.
+
+Run as a script it is the robot generator of the network-namespace test:
+`python fleet_common.py ENDPOINT... --robots N` in its own namespace,
+answering calls of `Robots`' methods, one JSON line each on stdin, with
+one JSON line on stdout."""
+
+import json
+import sys
+import threading
+import time
+
+import zenoh
+
+HZ = 20.0
+SAVE_EVERY = 0.5
+M64 = (1 << 64) - 1
+
+# A short lease (zenoh's default is 10 s), so that a member cut off is
+# noticed in a second and a half.
+LEASE_MS = 1500
+
+
+def weight(service, robot):
+    h = 0xCBF29CE484222325
+    for b in service.encode() + b"\xff" + robot.encode():
+        h = ((h ^ b) * 0x100000001B3) & M64
+    h = ((h ^ (h >> 30)) * 0xBF58476D1CE4E5B9) & M64
+    h = ((h ^ (h >> 27)) * 0x94D049BB133111EB) & M64
+    return h ^ (h >> 31)
+
+
+def owner(robot, live):
+    return max(sorted(live), key=lambda s: weight(s, robot))
+
+
+def zenoh_config(path, endpoints, mode="client", listen=None):
+    """A zenoh config file: `mode`, connecting to `endpoints`, no
+    multicast scouting, the short lease."""
+    cfg = {
+        "mode": mode,
+        "connect": {"endpoints": list(endpoints)},
+        "scouting": {"multicast": {"enabled": False}},
+        "transport": {"link": {"tx": {"lease": LEASE_MS, "keep_alive": 4}}},
+    }
+    if listen:
+        cfg["listen"] = {"endpoints": list(listen)}
+    path.write_text(json.dumps(cfg))
+    return path
+
+
+def wait_for(what, cond, within):
+    deadline = time.monotonic() + within
+    while not cond():
+        assert time.monotonic() < deadline, f"{what} not within {within} s"
+        time.sleep(0.02)
+
+
+class Robots:
+    """`robots` robots' frames from one thread at 20 Hz, as zenoh clients of
+    `endpoints`; every command heard, by (robot, seq); the latest status of
+    each robot with the number of its commands heard when it came."""
+
+    def __init__(self, endpoints, robots):
+        self.robots = list(robots)
+        c = zenoh.Config()
+        c.insert_json5("mode", '"client"')
+        c.insert_json5("connect/endpoints", json.dumps(list(endpoints)))
+        c.insert_json5("scouting/multicast/enabled", "false")
+        self.s = zenoh.open(c)
+        self.lock = threading.Lock()
+        self.answers = {}
+        self.count = {r: 0 for r in self.robots}
+        self.last = {}
+        self.status = {}
+        self.late = 0
+        self.subs = [
+            self.s.declare_subscriber("operant/*/cmd", self.on_cmd),
+            self.s.declare_subscriber("operant/*/status", self.on_status),
+        ]
+        self.stop = False
+        self.thread = threading.Thread(target=self.run, daemon=True)
+        self.thread.start()
+
+    def on_cmd(self, sample):
+        robot = str(sample.key_expr).split("/")[1]
+        seq = json.loads(sample.payload.to_bytes())["seq"]
+        with self.lock:
+            self.answers[(robot, seq)] = self.answers.get((robot, seq), 0) + 1
+            self.count[robot] += 1
+            self.last[robot] = time.monotonic()
+
+    def on_status(self, sample):
+        st = json.loads(sample.payload.to_bytes())
+        with self.lock:
+            self.status[st["robot"]] = (st, self.count.get(st["robot"], 0))
+
+    def run(self):
+        pubs = {r: self.s.declare_publisher(f"operant/{r}/sense") for r in self.robots}
+        t0, seq = time.monotonic(), 0
+        while not self.stop:
+            seq += 1
+            for i, r in enumerate(self.robots):
+                frame = {
+                    "seq": seq,
+                    "proximity": [900.0 if (seq + i) % 40 < 3 else 0.0] + [0.0] * 7,
+                    "light": [500.0] * 8,
+                    "collision": (seq + i) % 40 == 0,
+                }
+                pubs[r].put(json.dumps(frame), encoding=zenoh.Encoding.APPLICATION_JSON)
+            lag = t0 + seq / HZ - time.monotonic()
+            if lag < 0:
+                self.late += 1
+            time.sleep(max(0.0, lag))
+
+    def twice(self):
+        """Frames answered more than once: [[robot, seq, times], ...]."""
+        with self.lock:
+            return [[r, s, n] for (r, s), n in self.answers.items() if n > 1]
+
+    def answered_since(self, t, robots):
+        with self.lock:
+            return all(self.last.get(r, 0) > t for r in robots)
+
+    def counts(self):
+        with self.lock:
+            return dict(self.count)
+
+    def statuses(self):
+        """Each robot's latest status, with the commands heard when it came."""
+        with self.lock:
+            return {r: list(v) for r, v in self.status.items()}
+
+    def ticks_late(self):
+        return self.late
+
+    def statuses_name_owners(self, live, since):
+        """Every robot's latest status (a fresh one) names its owner over
+        `live`, and every robot was answered after `since`."""
+        with self.lock:
+            st = dict(self.status)
+            last = dict(self.last)
+        return all(
+            r in st and st[r][0].get("service") == owner(r, live) and st[r][0]["last_frame_age"] < 0.3
+            for r in self.robots
+        ) and all(last.get(r, 0) > since for r in self.robots)
+
+    def owner_report(self, live, since):
+        """Why `statuses_name_owners` is false: counts of robots with no
+        status, a status naming another service, a stale one, and not
+        answered since `since`; and the services the statuses name."""
+        with self.lock:
+            st = dict(self.status)
+            last = dict(self.last)
+        named = {}
+        for v in st.values():
+            named[v[0].get("service")] = named.get(v[0].get("service"), 0) + 1
+        return {
+            "no_status": sum(r not in st for r in self.robots),
+            "other_owner": sum(r in st and st[r][0].get("service") != owner(r, live) for r in self.robots),
+            "stale": sum(r in st and st[r][0]["last_frame_age"] >= 0.3 for r in self.robots),
+            "unanswered": sum(last.get(r, 0) <= since for r in self.robots),
+            "named": named,
+            "ticks_late": self.late,
+        }
+
+    def latest_statuses(self):
+        """Each robot's latest status after a little over one status period."""
+        time.sleep(1.2)
+        return self.statuses()
+
+    def probe(self, robot):
+        """A get of `robot`'s snapshot: (seconds, service) of each reply and
+        the seconds until the query ended (debugging aid)."""
+        t = time.monotonic()
+        out = []
+        for r in self.s.get(f"operant/{robot}/snapshot", consolidation=zenoh.ConsolidationMode.NONE, timeout=3.0):
+            try:
+                out.append([round(time.monotonic() - t, 3), json.loads(r.ok.payload.to_bytes()).get("service")])
+            except Exception as e:
+                out.append([round(time.monotonic() - t, 3), repr(e)])
+        return out, round(time.monotonic() - t, 3)
+
+    def close(self):
+        self.stop = True
+        self.thread.join()
+        self.s.close()
+
+
+def serve(argv):
+    """The generator: `ENDPOINT... --robots N`; one JSON call per stdin line
+    (`{"call": name, "args": [...]}`), one JSON result per stdout line."""
+    n = int(argv[argv.index("--robots") + 1])
+    endpoints = [a for a in argv if "/" in a]
+    robots = Robots(endpoints, [f"bot{i}" for i in range(n)])
+    print(json.dumps({"ready": True}), flush=True)
+    for line in sys.stdin:
+        req = json.loads(line)
+        if req["call"] == "close":
+            break
+        try:
+            out = {"ok": getattr(robots, req["call"])(*req.get("args", []))}
+        except Exception as e:  # the test sees the error, the generator goes on
+            out = {"error": repr(e)}
+        print(json.dumps(out), flush=True)
+    robots.close()
+
+
+if __name__ == "__main__":
+    serve(sys.argv[1:])
