@@ -9,6 +9,7 @@ answering calls of `Robots`' methods, one JSON line each on stdin, with
 one JSON line on stdout."""
 
 import json
+import os
 import sys
 import threading
 import time
@@ -37,19 +38,26 @@ def owner(robot, live):
     return max(sorted(live), key=lambda s: weight(s, robot))
 
 
-def zenoh_config(path, endpoints, mode="client", listen=None):
+def zenoh_config(path, endpoints, mode="client", listen=None, lease_ms=LEASE_MS):
     """A zenoh config file: `mode`, connecting to `endpoints`, no
     multicast scouting, the short lease."""
     cfg = {
         "mode": mode,
         "connect": {"endpoints": list(endpoints)},
         "scouting": {"multicast": {"enabled": False}},
-        "transport": {"link": {"tx": {"lease": LEASE_MS, "keep_alive": 4}}},
+        "transport": {"link": {"tx": {"lease": lease_ms, "keep_alive": 4}}},
     }
     if listen:
         cfg["listen"] = {"endpoints": list(listen)}
     path.write_text(json.dumps(cfg))
     return path
+
+
+def is_stop(cmd):
+    """The service's watchdog stop (`Cmd::stop`: a default command with the
+    last frame's seq) when a robot's frames stop for its timeout. An answer
+    to a frame carries the hunger signal, 1 with the hunger cycle off."""
+    return cmd.get("hunger") == 0 and cmd.get("wheel_left") == 0 and cmd.get("wheel_right") == 0
 
 
 def wait_for(what, cond, within):
@@ -77,6 +85,7 @@ class Robots:
         self.last = {}
         self.status = {}
         self.late = 0
+        self.stops = 0
         self.subs = [
             self.s.declare_subscriber("operant/*/cmd", self.on_cmd),
             self.s.declare_subscriber("operant/*/status", self.on_status),
@@ -87,8 +96,13 @@ class Robots:
 
     def on_cmd(self, sample):
         robot = str(sample.key_expr).split("/")[1]
-        seq = json.loads(sample.payload.to_bytes())["seq"]
+        cmd = json.loads(sample.payload.to_bytes())
+        seq = cmd["seq"]
         with self.lock:
+            if is_stop(cmd):
+                # The watchdog's stop repeats the last frame's seq: not an answer.
+                self.stops += 1
+                return
             self.answers[(robot, seq)] = self.answers.get((robot, seq), 0) + 1
             self.count[robot] += 1
             self.last[robot] = time.monotonic()
@@ -137,18 +151,22 @@ class Robots:
     def ticks_late(self):
         return self.late
 
-    def statuses_name_owners(self, live, since):
-        """Every robot's latest status (a fresh one) names its owner over
-        `live`, and every robot was answered after `since`."""
+    def watchdog_stops(self):
+        return self.stops
+
+    def statuses_name_owners(self, live, since, fresh=0.3):
+        """Every robot's latest status names its owner over `live`, which
+        stepped a frame of it less than `fresh` s before, and every robot
+        was answered after `since`."""
         with self.lock:
             st = dict(self.status)
             last = dict(self.last)
         return all(
-            r in st and st[r][0].get("service") == owner(r, live) and st[r][0]["last_frame_age"] < 0.3
+            r in st and st[r][0].get("service") == owner(r, live) and st[r][0]["last_frame_age"] < fresh
             for r in self.robots
         ) and all(last.get(r, 0) > since for r in self.robots)
 
-    def owner_report(self, live, since):
+    def owner_report(self, live, since, fresh=0.3):
         """Why `statuses_name_owners` is false: counts of robots with no
         status, a status naming another service, a stale one, and not
         answered since `since`; and the services the statuses name."""
@@ -161,7 +179,10 @@ class Robots:
         return {
             "no_status": sum(r not in st for r in self.robots),
             "other_owner": sum(r in st and st[r][0].get("service") != owner(r, live) for r in self.robots),
-            "stale": sum(r in st and st[r][0]["last_frame_age"] >= 0.3 for r in self.robots),
+            "owners_not_naming_themselves": sorted(
+                {owner(r, live) for r in self.robots if r in st and st[r][0].get("service") != owner(r, live)}
+            ),
+            "stale": sum(r in st and st[r][0]["last_frame_age"] >= fresh for r in self.robots),
             "unanswered": sum(last.get(r, 0) <= since for r in self.robots),
             "named": named,
             "ticks_late": self.late,

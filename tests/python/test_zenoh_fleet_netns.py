@@ -17,19 +17,20 @@ import time
 import pytest
 
 from conftest import ROOT, cargo_bin, stop_all
-from fleet_common import HZ, LEASE_MS, SAVE_EVERY, owner, zenoh_config
+from fleet_common import HZ, owner, zenoh_config
 from netns import Net, unavailable
 
 HERE = ROOT / "tests" / "python"
-# Issue 20 asks for 300; at 300 on this 2-core machine (debug builds, every
-# process of the fleet on two cores) the routers fall seconds behind on the
-# members' gets of shared states and no owner settles: 120 is what holds
-# here (docs/zenoh.md, "Across hosts"). OPERANT_NETNS_ROBOTS sets another.
-N = int(os.environ.get("OPERANT_NETNS_ROBOTS", 120))
+N = int(os.environ.get("OPERANT_NETNS_ROBOTS", 300))
 ROBOTS = [f"bot{i}" for i in range(N)]
 PORT = 7447
 DELAY_MS = float(os.environ.get("OPERANT_NETNS_DELAY_MS", 5))
 LOSS = float(os.environ.get("OPERANT_NETNS_LOSS", 0.01))
+# zenoh's lease: long enough that a process starved of CPU for a moment
+# (the whole fleet shares two cores) is not taken for cut off, short enough
+# that a pulled cable is noticed in seconds (zenoh's default is 10 s).
+LEASE_MS = 3000
+SAVE_EVERY = float(os.environ.get("OPERANT_NETNS_SAVE_EVERY", 0.5))
 HOSTS = {"r1": 1, "r2": 2, "s1": 11, "s2": 12, "s3": 13, "g": 20}
 
 # Checked when the module loads, so that a machine without namespaces shows
@@ -70,10 +71,21 @@ def wait_for(what, cond, within, report=None):
         time.sleep(0.05)
 
 
+# A status counts when its robot's last frame was stepped under this long
+# before (20 frames at 20 Hz): with every process of the fleet on two cores,
+# a robot's frames now and then wait a few hundred ms (0.3 s on loopback).
+FRESH = 1.0
+
+
 def wait_for_owners(robots, what, live, within):
     """Every robot answered, and its status naming its owner over `live`."""
     t = time.monotonic()
-    wait_for(what, lambda: robots.statuses_name_owners(live, t), within, lambda: robots.owner_report(live, t))
+    wait_for(
+        what,
+        lambda: robots.statuses_name_owners(live, t, FRESH),
+        within,
+        lambda: robots.owner_report(live, t, FRESH),
+    )
     return time.monotonic() - t
 
 
@@ -97,7 +109,7 @@ def hosts(tmp_path):
         for i, r in enumerate(("r1", "r2")):
             # The router listens on its host's loopback; its relay on the
             # host's address is the only way in.
-            cfg = zenoh_config(tmp_path / f"{r}.json5", [at["r1"]] if i else [], mode="router")
+            cfg = zenoh_config(tmp_path / f"{r}.json5", [at["r1"]] if i else [], mode="router", lease_ms=LEASE_MS)
             spawn(r, r, [exe, "--config", str(cfg), "--listen", f"tcp/127.0.0.1:{PORT}", "store"])
             relays[r] = spawn(
                 r,
@@ -121,7 +133,7 @@ def hosts(tmp_path):
             time.sleep(0.3)
         for i, s in enumerate(("s1", "s2", "s3")):
             order = [at["r1"], at["r2"]] if i % 2 == 0 else [at["r2"], at["r1"]]
-            cfg = zenoh_config(tmp_path / f"{s}.json5", order)
+            cfg = zenoh_config(tmp_path / f"{s}.json5", order, lease_ms=LEASE_MS)
             spawn(s, s, [exe, "--config", str(cfg), "serve", "--fleet", s, "--save-every", str(SAVE_EVERY)])
         time.sleep(1.0)
         gp = spawn(
@@ -191,6 +203,7 @@ def test_a_fleet_across_namespaces_survives_kill_9_of_a_service_and_a_router_and
     twice = robots.twice()
     assert not twice, f"frames answered twice: {sorted(twice)[:10]}"
     late = robots.ticks_late()
+    stops = robots.watchdog_stops()
 
     # The relays carried the fleet's traffic and held chunks back.
     carried = {}
@@ -205,5 +218,5 @@ def test_a_fleet_across_namespaces_survives_kill_9_of_a_service_and_a_router_and
         f"fleet across namespaces, {N} robots: owners agreed in {converged:.1f} s; s2's {len(victims)} robots "
         f"answered again {took * 1e3:.0f} ms after kill -9; r1 killed: all answered through r2 in "
         f"{failover:.1f} s; s3's cable pulled and put back: one owner per robot {healed:.1f} s after; "
-        f"relays {carried}; generator ticks late {late}"
+        f"relays {carried}; generator ticks late {late}; watchdog stops heard {stops}"
     )

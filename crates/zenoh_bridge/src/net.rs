@@ -363,12 +363,13 @@ pub fn serve(o: &Options, mut config: Config) -> Result<Running, String> {
     };
     let own_store = fleet.as_ref().map(|(st, _)| st.store.clone());
     {
-        let (s, k, svc, stop, links) = (
+        let (s, k, svc, stop, links, own) = (
             session.clone(),
             keys.clone(),
             service.clone(),
             stop.clone(),
             links.clone(),
+            own_store.clone(),
         );
         threads.push(std::thread::spawn(move || {
             while !stop.load(Ordering::Relaxed) {
@@ -403,7 +404,20 @@ pub fn serve(o: &Options, mut config: Config) -> Result<Running, String> {
                     .collect();
                 wanted.sort_unstable();
                 wanted.dedup();
+                // This member's own storage first: it holds every state put
+                // since it joined, so a dead member's robots are taken from
+                // it at once. Only robots it has no copy of (it joined after
+                // their last put, or none was ever put) are fetched.
                 let mut fetched: HashMap<String, Option<SharedState>> = HashMap::new();
+                if let Some(g) = own.as_ref().and_then(|o| o.lock().ok()) {
+                    wanted.retain(|r| match g.get(r) {
+                        Some(state) => {
+                            fetched.insert(r.to_string(), Some(state.clone()));
+                            false
+                        }
+                        None => true,
+                    });
+                }
                 if !wanted.is_empty() {
                     let states = crate::share::fetch_many(&s, &k, &wanted);
                     fetched.extend(wanted.iter().map(|r| r.to_string()).zip(states));
