@@ -22,8 +22,9 @@ STEPS = 500
 TRAIN_GUARD = 60_000  # control periods: a trial that has not trained by then fails
 # Fig 13's bars are a median of at most 10 contact steps per 500 and at least
 # 75% of the Braitenberg avoider's cells. With the default Params the e-puck
-# meets the first at the edge (medians of 9 to 10 over runs) and reaches 64-70%
-# of the second (BENCHMARKS.md, "One default"); these tests hold what is met
+# meets the first at the edge (medians of 9.5 to 10 over runs) and reaches
+# 74-75% of the second (64-70% before `escape`; docs/findings.md, BENCHMARKS.md
+# "One default"): both at the edge. These tests hold what is met
 # with margin for Enki's run-to-run noise: it avoids (the untrained robot
 # sticks at about 500), and it wanders (turning in place covers 1-2 cells,
 # under a tenth of the avoider's).

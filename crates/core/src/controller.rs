@@ -443,8 +443,12 @@ impl Controller {
             }
             None => self.xm.copy_from_slice(excitatory),
         }
-        // Eq 10: the winning node's angular velocity.
-        let j = eq::argmax(&self.xm);
+        // Eq 10: the winning node's angular velocity; with `escape`, at a
+        // collision the least-inhibited node (unless the inhibition is flat).
+        let mut j = eq::argmax(&self.xm);
+        if p.escape && frame.collision && winner_drive == Some(Drive::Fear) {
+            j = eq::least_inhibited(&self.xm, excitatory, &mut self.target2).unwrap_or(j);
+        }
         let omega = self.omega[j];
 
         // Learning: eq 5 for each drive, eq 7 or 11 for the winner's population.

@@ -248,6 +248,24 @@ pub fn argmax(v: &[f64]) -> usize {
     best
 }
 
+/// The node whose conditioned input (eq 9's xm less its excitatory part
+/// `gx`) is the largest, the first on ties; None when it is the same on
+/// every node (nothing learned to tell them apart). `scratch` holds it.
+#[inline]
+pub fn least_inhibited(xm: &[f64], gx: &[f64], scratch: &mut [f64]) -> Option<usize> {
+    let n = xm.len().min(gx.len()).min(scratch.len());
+    let s = &mut scratch[..n];
+    for (o, (&x, &g)) in s.iter_mut().zip(xm.iter().zip(gx)) {
+        *o = x - g;
+    }
+    let (lo, hi) = s
+        .iter()
+        .fold((f64::INFINITY, f64::NEG_INFINITY), |(lo, hi), &v| {
+            (lo.min(v), hi.max(v))
+        });
+    (hi > lo).then(|| argmax(s))
+}
+
 /// The credit profile inside eqs 7 and 11: gx_j / (1 + (j - G)^2).
 #[inline]
 pub fn credit_profile(gx: &[f64], g: usize, out: &mut [f64]) {

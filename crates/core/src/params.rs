@@ -156,6 +156,18 @@ pub struct Params {
     /// e-puck, whose IR reads a twentieth of full scale 3 cm out, wants 20-30.
     /// Dimensionless.
     pub conditioned_gain: f64,
+    /// At a collision (the frame's UCS) with fear winning, the least-inhibited
+    /// node of the map wins, whatever the desired one: "the robot makes wide
+    /// and fast turns when it gets very close" (section 5). A trained robot
+    /// that touches then turns away instead of pushing on (an untrained one,
+    /// whose inhibition is flat, still pushes: Fig 11's first trial). Off:
+    /// eq 10's argmax of eq 9 as printed. Measured (20 trials, seeds 1-20,
+    /// Fig 11's evaluation at 80 training collisions): trials at most 25
+    /// collision steps per 500 go from 14 to 17 (Khepera) and 2 to 17 (the
+    /// simulator's e-puck), Pioneer 14 either way, Fig 13's coverage
+    /// unchanged. Escaping whenever no node is active, not only at contact,
+    /// spins the Khepera in place (0.40 of the avoider's cells).
+    pub escape: bool,
     /// a_w, slope of the map's sigmoid (eqs 6, 10).
     /// Dimensionless.
     pub a_w: f64,
@@ -248,6 +260,7 @@ impl Default for Params {
             sigma: 20.0,
             sigma_desired: 2.0,
             conditioned_gain: 15.0,
+            escape: true,
             a_w: 0.5,
             w_m: 8.0,
             a: 1.0,
@@ -281,6 +294,7 @@ impl Params {
             sigma: 1.0,
             sigma_desired: 0.0,
             conditioned_gain: 1.0,
+            escape: false,
             a: 0.0,
             stm_trace: 0.0,
             trace_role: TraceRole::All,

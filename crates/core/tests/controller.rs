@@ -318,6 +318,7 @@ fn printed_eq9() -> Params {
     Params {
         sigma_desired: 0.0,
         conditioned_gain: 1.0,
+        escape: false,
         trace_role: operant_core::TraceRole::All,
         ..Params::default()
     }
@@ -374,4 +375,47 @@ fn sigma_desired_at_sigma_and_unit_gain_are_eq9_as_printed() {
         ..printed.clone()
     };
     assert_ne!(run(printed), run(other), "the gain reaches eq 9");
+}
+
+/// A robot that collided once each with an obstacle on its right while going
+/// straight and turning right, now touching it again with learning off.
+fn touching_after_training(params: Params) -> (operant_core::MotorCommand, Controller) {
+    let mut c = khepera(params);
+    for node in [1, 2, 3] {
+        punish(&mut c, RIGHT, node, 1);
+    }
+    c.set_learning(false);
+    settle(&mut c, CLEAR);
+    let cmd = c.step(&khepera_frame(RIGHT, true, 0.0)).unwrap();
+    (cmd, c)
+}
+
+#[test]
+fn escape_at_a_collision_the_trained_robot_turns_hard_away_section5() {
+    let (cmd, c) = touching_after_training(Params::default());
+    assert_eq!(c.diagnostics().winner_drive, Some(Drive::Fear));
+    // The least-inhibited node is the hardest left turn: "wide and fast turns".
+    let nodes = c.params().nodes;
+    assert_eq!(cmd.winner as usize, nodes - 1, "{cmd:?}");
+    assert_eq!(cmd.omega, c.geometry().eq10_angular_velocity(nodes - 1));
+    // Without it, eq 9's argmax under the narrow excitatory Gaussian turns less.
+    let (printed, _) = touching_after_training(Params {
+        escape: false,
+        ..Params::default()
+    });
+    assert!(
+        printed.omega < cmd.omega,
+        "{} vs {}",
+        printed.omega,
+        cmd.omega
+    );
+}
+
+#[test]
+fn escape_leaves_an_untrained_robot_pushing_on_fig11_first_trial() {
+    let mut c = khepera(Params::default());
+    c.set_learning(false);
+    let cmd = c.step(&khepera_frame(RIGHT, true, 0.0)).unwrap();
+    assert_eq!(c.diagnostics().winner_drive, Some(Drive::Fear));
+    assert_eq!(cmd.omega, 0.0, "nothing learned: straight on, stuck");
 }

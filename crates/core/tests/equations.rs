@@ -185,3 +185,17 @@ fn polarity_complements_range_sensors() {
     close(Polarity::Proximity { full_scale: 1023.0 }.input(-5.0), 0.0);
     close(Polarity::Range { max: 500.0 }.input(600.0), 0.0);
 }
+
+#[test]
+fn least_inhibited_is_the_largest_conditioned_input_and_none_when_flat() {
+    let gx = [0.1, 0.5, 1.0, 0.5, 0.1];
+    // xm = gx + inhibition; node 4 is the least inhibited (-0.1).
+    let inh = [-0.6, -0.9, -1.2, -0.5, -0.1];
+    let xm: Vec<f64> = gx.iter().zip(&inh).map(|(g, i)| g + i).collect();
+    let mut s = [0.0; 5];
+    // Eq 9's argmax would be node 3 (0.0); escaping takes node 4.
+    assert_eq!(argmax(&xm), 3);
+    assert_eq!(least_inhibited(&xm, &gx, &mut s), Some(4));
+    // Nothing learned: the same inhibition on every node picks nothing.
+    assert_eq!(least_inhibited(&gx, &gx, &mut s), None);
+}

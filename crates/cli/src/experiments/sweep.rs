@@ -91,6 +91,10 @@ pub fn variants(base: &Params) -> Vec<Variant> {
             p.conditioned_gain = 1.0
         },
     ));
+    out.push(v(
+        "escape=false (at a collision the map still picks eq 9's argmax)",
+        &|p| p.escape = false,
+    ));
     out.push(v("cs_threshold=0.05", &|p| p.cs_threshold = 0.05));
     out.push(v("reward_floor=0 (a rise in the dark rewards)", &|p| {
         p.reward_floor = 0.0
