@@ -9,7 +9,7 @@ answering calls of `Robots`' methods, one JSON line each on stdin, with
 one JSON line on stdout."""
 
 import json
-import os
+import signal
 import sys
 import threading
 import time
@@ -58,6 +58,38 @@ def is_stop(cmd):
     last frame's seq) when a robot's frames stop for its timeout. An answer
     to a frame carries the hunger signal, 1 with the hunger cycle off."""
     return cmd.get("hunger") == 0 and cmd.get("wheel_left") == 0 and cmd.get("wheel_right") == 0
+
+
+def kill_member(robots, procs, member, live, robot_ids):
+    """kill -9 of `member` (after 1.5 s, past a save interval): its robots
+    must be answered by another within 2 s. Its robots, the commands each
+    had heard at the kill, and the seconds until all were answered again."""
+    time.sleep(1.5)
+    victims = [r for r in robot_ids if owner(r, live) == member]
+    heard_at_kill = robots.counts()
+    killed = time.monotonic()
+    procs[member].send_signal(signal.SIGKILL)
+    procs[member].wait()
+    wait_for(f"{member}'s robots answered again", lambda: robots.answered_since(killed + 0.01, victims), 2.0)
+    return victims, heard_at_kill, time.monotonic() - killed
+
+
+def assert_restored(statuses, victims, heard_at_kill, save_every):
+    """A killed member's robots restored from states no older than the save
+    interval: each new owner's frame count, less the frames answered since
+    the kill (up to when its status came), against the commands heard then."""
+    for r in victims:
+        status, heard_then = statuses[r]
+        restored = status["frames"] - (heard_then - heard_at_kill[r])
+        assert restored >= heard_at_kill[r] - save_every * HZ - 6, (r, restored, heard_at_kill[r])
+
+
+def assert_nothing_lost(statuses, robots, save_every):
+    """Every robot's frame count (what it learnt from) within two save
+    intervals of the commands it heard."""
+    for r in robots:
+        status, heard_then = statuses[r]
+        assert status["frames"] >= heard_then - 2 * save_every * HZ - 6, (r, status["frames"], heard_then)
 
 
 def wait_for(what, cond, within):

@@ -1,6 +1,5 @@
 """A thin co-simulation master over fmpy's FMU2Slave for the tests."""
 
-import ctypes
 import shutil
 
 from fmpy import extract, read_model_description

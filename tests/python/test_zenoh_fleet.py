@@ -15,7 +15,17 @@ import jsonschema
 import pytest
 
 from conftest import ROOT, cargo_bin, free_port, stop_all
-from fleet_common import HZ, LEASE_MS, SAVE_EVERY, Robots, owner, wait_for, zenoh_config
+from fleet_common import (
+    LEASE_MS,
+    SAVE_EVERY,
+    Robots,
+    assert_nothing_lost,
+    assert_restored,
+    kill_member,
+    owner,
+    wait_for,
+    zenoh_config,
+)
 
 ROBOTS = [f"bot{i}" for i in range(48)]
 
@@ -63,24 +73,11 @@ def test_a_fleet_of_processes_shares_robots_and_survives_kill_9_of_a_service_and
 
         # kill -9 s2: its robots are answered by the others within 2 s, from
         # states no older than the save interval.
-        time.sleep(1.5)
-        victims = [r for r in ROBOTS if owner(r, live) == "s2"]
-        heard_at_kill = robots.counts()
-        killed = time.monotonic()
-        procs["s2"].send_signal(signal.SIGKILL)
-        procs["s2"].wait()
-        wait_for("s2's robots answered again", lambda: robots.answered_since(killed + 0.01, victims), 2.0)
-        took = time.monotonic() - killed
+        victims, heard_at_kill, took = kill_member(robots, procs, "s2", live, ROBOTS)
         live = {"s1", "s3"}
         t = time.monotonic()
         wait_for("statuses from the new owners", lambda: robots.statuses_name_owners(live, t), 5)
-        st = robots.latest_statuses()
-        for r in victims:
-            status, heard_then = st[r]
-            # Frames the new owner restored: its count less those answered
-            # since the kill (up to when the status came).
-            restored = status["frames"] - (heard_then - heard_at_kill[r])
-            assert restored >= heard_at_kill[r] - SAVE_EVERY * HZ - 6, (r, restored, heard_at_kill[r])
+        assert_restored(robots.latest_statuses(), victims, heard_at_kill, SAVE_EVERY)
 
         # kill -9 router A: clients of it move to B; nothing lost. Every
         # robot's frame count (what it learnt from) stays within a save
@@ -89,10 +86,7 @@ def test_a_fleet_of_processes_shares_robots_and_survives_kill_9_of_a_service_and
         procs["store_a"].wait()
         t = time.monotonic()
         wait_for("every robot answered through router B", lambda: robots.statuses_name_owners(live, t), 20)
-        st = robots.latest_statuses()
-        for r in ROBOTS:
-            status, heard_then = st[r]
-            assert status["frames"] >= heard_then - 2 * SAVE_EVERY * HZ - 6, (r, status["frames"], heard_then)
+        assert_nothing_lost(robots.latest_statuses(), ROBOTS, SAVE_EVERY)
 
         failover = time.monotonic() - t
         twice = robots.twice()
@@ -113,10 +107,8 @@ def test_a_fleet_of_processes_shares_robots_and_survives_kill_9_of_a_service_and
         wait_for("one owner per robot after the heal", lambda: robots.statuses_name_owners(live, t), 20)
         healed = time.monotonic() - t
         st = robots.latest_statuses()
-        for r in ROBOTS:
-            status, heard_then = st[r]
-            assert status["service"] == owner(r, live)
-            assert status["frames"] >= heard_then - 2 * SAVE_EVERY * HZ - 6, (r, status["frames"], heard_then)
+        assert all(st[r][0]["service"] == owner(r, live) for r in ROBOTS)
+        assert_nothing_lost(st, ROBOTS, SAVE_EVERY)
         print(
             f"fleet: s2's {len(victims)} robots answered again {took * 1e3:.0f} ms after kill -9; "
             f"router A killed: all answered through B in {failover:.1f} s; "

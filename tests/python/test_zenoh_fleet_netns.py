@@ -17,7 +17,7 @@ import time
 import pytest
 
 from conftest import ROOT, cargo_bin, stop_all
-from fleet_common import HZ, owner, zenoh_config
+from fleet_common import assert_nothing_lost, assert_restored, kill_member, owner, zenoh_config
 from netns import Net, unavailable
 
 HERE = ROOT / "tests" / "python"
@@ -164,30 +164,16 @@ def test_a_fleet_across_namespaces_survives_kill_9_of_a_service_and_a_router_and
 
     # kill -9 s2: its robots get commands from another service within 2 s,
     # restored from states no older than the save interval.
-    time.sleep(1.5)
-    victims = [r for r in ROBOTS if owner(r, live) == "s2"]
-    heard_at_kill = robots.counts()
-    killed = time.monotonic()
-    procs["s2"].send_signal(signal.SIGKILL)
-    procs["s2"].wait()
-    wait_for("s2's robots answered again", lambda: robots.answered_since(killed + 0.01, victims), 2.0)
-    took = time.monotonic() - killed
+    victims, heard_at_kill, took = kill_member(robots, procs, "s2", live, ROBOTS)
     live = ["s1", "s3"]
     wait_for_owners(robots, "statuses from the new owners", live, 10)
-    st = robots.latest_statuses()
-    for r in victims:
-        status, heard_then = st[r]
-        restored = status["frames"] - (heard_then - heard_at_kill[r])
-        assert restored >= heard_at_kill[r] - SAVE_EVERY * HZ - 6, (r, restored, heard_at_kill[r])
+    assert_restored(robots.latest_statuses(), victims, heard_at_kill, SAVE_EVERY)
 
     # kill -9 router r1: its clients move to r2, nothing lost.
     procs["r1"].send_signal(signal.SIGKILL)
     procs["r1"].wait()
     failover = wait_for_owners(robots, "every robot answered through r2", live, 30)
-    st = robots.latest_statuses()
-    for r in ROBOTS:
-        status, heard_then = st[r]
-        assert status["frames"] >= heard_then - 2 * SAVE_EVERY * HZ - 6, (r, status["frames"], heard_then)
+    assert_nothing_lost(robots.latest_statuses(), ROBOTS, SAVE_EVERY)
 
     # Pull s3's cable at the switch: after the lease s1 answers s3's robots;
     # put it back: one owner per robot again, nothing lost.
@@ -199,10 +185,8 @@ def test_a_fleet_across_namespaces_survives_kill_9_of_a_service_and_a_router_and
     net.link("s3", up=True)
     healed = wait_for_owners(robots, "one owner per robot after the heal", live, 30)
     st = robots.latest_statuses()
-    for r in ROBOTS:
-        status, heard_then = st[r]
-        assert status["service"] == owner(r, live)
-        assert status["frames"] >= heard_then - 2 * SAVE_EVERY * HZ - 6, (r, status["frames"], heard_then)
+    assert all(st[r][0]["service"] == owner(r, live) for r in ROBOTS)
+    assert_nothing_lost(st, ROBOTS, SAVE_EVERY)
 
     twice = robots.twice()
     assert not twice, f"frames answered twice: {sorted(twice)[:10]}"
