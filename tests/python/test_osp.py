@@ -24,15 +24,17 @@ def test_osp_system_structure_closes_the_loop_in_libcosim(dist):
         poses.append(obs.last_real_values(arena, [av["x"], av["y"]]))
         fear.append(obs.last_real_values(ctl, [cv["fear"]])[0])
         collisions += obs.last_boolean_values(arena, [av["collision"]])[0]
-        winners.add(obs.last_integer_values(ctl, [cv["winner"]])[0])
+        if not collisions:
+            winners.add(obs.last_integer_values(ctl, [cv["winner"]])[0])
     x0, y0 = poses[0]
     moved = max(abs(x - x0) + abs(y - y0) for x, y in poses)
     assert moved > 0.05, "the arena drove on the controller's wheel speeds"
     assert collisions > 0, "the untrained robot met an obstacle"
     assert max(fear) > 0.0, "collisions reached the controller, and its fear drive fired"
-    # Untrained, one collision onset teaches too little for eq 9's narrow
-    # excitatory Gaussian to let the map turn (it stays on node 3, straight
-    # on); learned avoidance through libcosim is the next test's, trained.
+    # Untrained, before its first collision, the map stays on node 3,
+    # straight on (afterwards `escape` turns it away at a touch with what
+    # that collision taught); learned avoidance through libcosim is the
+    # next test's, trained.
     assert winners == {3}, winners
 
 

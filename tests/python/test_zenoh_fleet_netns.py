@@ -22,9 +22,10 @@ from netns import Net, unavailable
 
 HERE = ROOT / "tests" / "python"
 # Issue 20 asks for 300. Here 300 passed 5 runs of 5 on a machine running
-# nothing else, and failed beside other load (docs/zenoh.md, "Across
-# hosts"); the test command runs 120, which passed beside three busy loops.
-# OPERANT_NETNS_ROBOTS=300 runs the issue's number.
+# nothing else with zenoh's crates at opt-level 2 (Cargo.toml keeps 1), and
+# failed beside other load (docs/zenoh.md, "Across hosts"); the test command
+# runs 120, which passed beside three busy loops. OPERANT_NETNS_ROBOTS=300
+# runs the issue's number.
 N = int(os.environ.get("OPERANT_NETNS_ROBOTS", 120))
 ROBOTS = [f"bot{i}" for i in range(N)]
 PORT = 7447
