@@ -92,10 +92,11 @@ def assert_nothing_lost(statuses, robots, save_every):
         assert status["frames"] >= heard_then - 2 * save_every * HZ - 6, (r, status["frames"], heard_then)
 
 
-def wait_for(what, cond, within):
+def wait_for(what, cond, within, report=None):
+    """Poll `cond` until true; fail after `within` s with `report()` if given."""
     deadline = time.monotonic() + within
     while not cond():
-        assert time.monotonic() < deadline, f"{what} not within {within} s"
+        assert time.monotonic() < deadline, f"{what} not within {within} s: {report() if report else ''}"
         time.sleep(0.02)
 
 
@@ -224,18 +225,6 @@ class Robots:
         """Each robot's latest status after a little over one status period."""
         time.sleep(1.2)
         return self.statuses()
-
-    def probe(self, robot):
-        """A get of `robot`'s snapshot: (seconds, service) of each reply and
-        the seconds until the query ended (debugging aid)."""
-        t = time.monotonic()
-        out = []
-        for r in self.s.get(f"operant/{robot}/snapshot", consolidation=zenoh.ConsolidationMode.NONE, timeout=3.0):
-            try:
-                out.append([round(time.monotonic() - t, 3), json.loads(r.ok.payload.to_bytes()).get("service")])
-            except Exception as e:
-                out.append([round(time.monotonic() - t, 3), repr(e)])
-        return out, round(time.monotonic() - t, 3)
 
     def close(self):
         self.stop = True

@@ -17,7 +17,7 @@ import time
 import pytest
 
 from conftest import ROOT, cargo_bin, stop_all
-from fleet_common import assert_nothing_lost, assert_restored, kill_member, owner, zenoh_config
+from fleet_common import assert_nothing_lost, assert_restored, kill_member, owner, wait_for, zenoh_config
 from netns import Net, unavailable
 
 HERE = ROOT / "tests" / "python"
@@ -67,13 +67,6 @@ class Generator:
             self.proc.stdin.write(json.dumps({"call": "close"}) + "\n")
             self.proc.stdin.flush()
             self.proc.wait(timeout=20)
-
-
-def wait_for(what, cond, within, report=None):
-    deadline = time.monotonic() + within
-    while not cond():
-        assert time.monotonic() < deadline, f"{what} not within {within} s: {report() if report else ''}"
-        time.sleep(0.05)
 
 
 # A status counts when its robot's last frame was stepped under this long

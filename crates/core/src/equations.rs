@@ -258,12 +258,8 @@ pub fn least_inhibited(xm: &[f64], gx: &[f64], scratch: &mut [f64]) -> Option<us
     for (o, (&x, &g)) in s.iter_mut().zip(xm.iter().zip(gx)) {
         *o = x - g;
     }
-    let (lo, hi) = s
-        .iter()
-        .fold((f64::INFINITY, f64::NEG_INFINITY), |(lo, hi), &v| {
-            (lo.min(v), hi.max(v))
-        });
-    (hi > lo).then(|| argmax(s))
+    let learned = s.first().is_some_and(|&f| s.iter().any(|&v| v != f));
+    learned.then(|| argmax(s))
 }
 
 /// The credit profile inside eqs 7 and 11: gx_j / (1 + (j - G)^2).

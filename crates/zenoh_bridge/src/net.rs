@@ -386,22 +386,18 @@ pub fn serve(o: &Options, mut config: Config) -> Result<Running, String> {
                 {
                     batch.push(q);
                 }
-                let Ok(known) = svc.lock().map(|g| {
-                    let fleet = g.fleet().is_some();
+                // In a fleet, the robots not held here, each once (a
+                // robot's later frames wait behind its first).
+                let Ok(mut wanted) = svc.lock().map(|g| {
+                    let in_fleet = g.fleet().is_some();
                     batch
                         .iter()
-                        .map(|q| (g.robots.contains_key(&q.robot), fleet))
-                        .collect::<Vec<_>>()
+                        .filter(|q| in_fleet && !g.robots.contains_key(&q.robot))
+                        .map(|q| q.robot.as_str())
+                        .collect::<Vec<&str>>()
                 }) else {
                     continue;
                 };
-                // Each robot once (a robot's later frames wait behind its first).
-                let mut wanted: Vec<&str> = batch
-                    .iter()
-                    .zip(&known)
-                    .filter(|(_, (exists, in_fleet))| !exists && *in_fleet)
-                    .map(|(q, _)| q.robot.as_str())
-                    .collect();
                 wanted.sort_unstable();
                 wanted.dedup();
                 // This member's own storage first: it holds every state put
