@@ -167,7 +167,7 @@ fn fig12_sign_pattern_in_the_mean_pioneer_weights() {
 }
 
 #[test]
-fn approach_reaches_a_static_light_from_18_of_20_starts() {
+fn approach_reaches_a_static_light_from_18_of_20_starts_and_follows_a_moving_one() {
     let v = one("approach", &ctx(3, vec![]));
     let reached = f(&v["median_reached"]);
     let untrained = f(&v["median_reached_untrained"]);
@@ -175,7 +175,8 @@ fn approach_reaches_a_static_light_from_18_of_20_starts() {
     assert!(untrained < reached, "untrained reached {untrained}");
     let d = f(&v["median_follow_distance"]);
     let d0 = f(&v["median_follow_distance_untrained"]);
-    assert!(d < d0, "following: trained {d} vs untrained {d0}");
+    // reproduce's bar (Fig 15): at most half the untrained robot's distance.
+    assert!(d <= 0.5 * d0, "following: trained {d} vs untrained {d0}");
 }
 
 #[test]

@@ -420,8 +420,10 @@ impl Controller {
             Some(Drive::Pleasure) => Some(&mut st.zm_pleasure),
             None => None,
         };
-        // Eq 9's excitatory component: its own width with `sigma_desired`.
-        let excitatory = if self.kernel_desired.is_some() {
+        // Eq 9's excitatory component: its own width with `sigma_desired`
+        // (in approach only with `desired_in_approach`).
+        let narrow = p.desired_in_approach || winner_drive != Some(Drive::Pleasure);
+        let excitatory = if self.kernel_desired.is_some() && narrow {
             &self.gx_desired
         } else {
             &self.gx

@@ -150,6 +150,15 @@ pub struct Params {
     /// cells against 1.05; docs/findings.md).
     /// Dimensionless (node spacings).
     pub sigma_desired: f64,
+    /// Use `sigma_desired` also when the pleasure drive wins. Off (the
+    /// default): approach uses eq 8's `sigma` as printed, so the learned
+    /// light weights (eq 11) alone pick the turn and a robot that has passed
+    /// the light turns back to it; the narrow Gaussian is for avoidance, where
+    /// a faint obstacle should leave the robot on its course. Measured
+    /// (`reproduce`, 5 trials): the mean distance to the moving light (Fig 15)
+    /// 0.171 m with it on, 0.096 off (untrained 0.316); multi-drive's steps
+    /// near a light 148 on, 265 off; static light reached 20 of 20 either way.
+    pub desired_in_approach: bool,
     /// Gain of eq 9's conditioned component (sum_i x2_i zm_ij) against the
     /// excitatory Gaussian's height 1; 1 is eq 9 as printed. Default 15: the
     /// sweep's best for the Khepera and the Pioneer (20 trials each); Enki's
@@ -261,6 +270,7 @@ impl Default for Params {
             sigma_desired: 2.0,
             conditioned_gain: 15.0,
             escape: true,
+            desired_in_approach: false,
             a_w: 0.5,
             w_m: 8.0,
             a: 1.0,
@@ -295,6 +305,7 @@ impl Params {
             sigma_desired: 0.0,
             conditioned_gain: 1.0,
             escape: false,
+            desired_in_approach: false,
             a: 0.0,
             stm_trace: 0.0,
             trace_role: TraceRole::All,

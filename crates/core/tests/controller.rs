@@ -118,6 +118,51 @@ fn eq11_rewarded_left_turn_toward_light_fig5() {
     assert!(cmd.omega > 0.0, "turns toward the light: {}", cmd.omega);
 }
 
+/// Rewarded for the hardest left turn with the light at the left, then
+/// shown that light with learning off.
+fn approach_after_reward(params: Params) -> operant_core::MotorCommand {
+    let mut c = khepera(params);
+    let hard_left = c.params().nodes - 1;
+    let angle = c.target_angle_for_node(hard_left);
+    for _ in 0..10 {
+        for _ in 0..3 {
+            c.step(&common::khepera(CLEAR, DARK, false, angle)).unwrap();
+        }
+        c.step(&common::khepera(CLEAR, LIGHT_LEFT, false, angle))
+            .unwrap();
+    }
+    c.set_learning(false);
+    let mut cmd = Default::default();
+    for _ in 0..10 {
+        cmd = c
+            .step(&common::khepera(CLEAR, LIGHT_LEFT, false, 0.0))
+            .unwrap();
+        assert_eq!(c.diagnostics().winner_drive, Some(Drive::Pleasure));
+    }
+    cmd
+}
+
+/// In approach eq 9's excitatory Gaussian is eq 8's, as printed (Fig 5): the
+/// learned light weights pick the turn; `sigma_desired`'s narrow Gaussian,
+/// for avoidance, would hold the robot nearer its course (seen at
+/// `conditioned_gain` 1, where the two components of eq 9 are comparable).
+#[test]
+fn approach_turns_as_learned_under_eq8s_gaussian_fig5() {
+    let base = Params {
+        conditioned_gain: 1.0,
+        ..Params::default()
+    };
+    let printed = approach_after_reward(base.clone());
+    let narrow = approach_after_reward(Params {
+        desired_in_approach: true,
+        ..base
+    });
+    let geometry = *khepera(Params::default()).geometry();
+    let hardest = geometry.eq10_angular_velocity(Params::default().nodes - 1);
+    assert_eq!(printed.omega, hardest, "{printed:?}");
+    assert!(narrow.omega < printed.omega, "{narrow:?}");
+}
+
 /// With `reward_floor`, the reward UCS is a rise of light where there is
 /// light: a rise within the dark, sensor noise, is none; with 0 it is one.
 #[test]

@@ -13,16 +13,21 @@ pub const BUDGET: usize = 3_000;
 /// Reached: the robot's centre within this of the light, m.
 pub const REACH: f64 = 0.05;
 
-/// Median over `trials` seeds of the static-light starts reached (of 20): the sweep's approach column.
-pub fn median_reached(params: &operant_core::Params, seed: u64, trials: usize) -> f64 {
+/// Medians over `trials` seeds of the static-light starts reached (of 20)
+/// and of the mean distance to the moving light, m: the sweep's approach columns.
+pub fn median_approach(params: &operant_core::Params, seed: u64, trials: usize) -> (f64, f64) {
     let body = Body::khepera();
     let still = builtin("khepera_light");
+    let moving = builtin("khepera_moving_light");
     let r = par::map(trials, |t| {
         let s = seed + t as u64;
         let (ctl, _) = approach::train(params, &body, &still, TRAIN_STEPS, s);
-        approach::reach(&ctl, &body, &still, 20, BUDGET, REACH, s * 100).reached as f64
+        let reached = approach::reach(&ctl, &body, &still, 20, BUDGET, REACH, s * 100).reached;
+        let (follow, _) = approach::follow(&ctl, &body, &moving, 500, 3000, s + 7);
+        (reached as f64, follow)
     });
-    median(&r)
+    let (reached, follow): (Vec<f64>, Vec<f64>) = r.into_iter().unzip();
+    (median(&reached), median(&follow))
 }
 
 /// Run approach training and its tests over `ctx.trials` seeds.

@@ -79,6 +79,12 @@ pub fn variants(base: &Params) -> Vec<Variant> {
         "sigma_desired=0 (eq 9's Gaussian as wide as eq 8's)",
         &|p| p.sigma_desired = 0.0,
     ));
+    let mut narrow = v(
+        "desired_in_approach=true (sigma_desired's Gaussian when pleasure wins too)",
+        &|p| p.desired_in_approach = true,
+    );
+    narrow.approach = true;
+    out.push(narrow);
     for g in [1.0, 10.0, 20.0, 30.0] {
         out.push(v(&format!("conditioned_gain={g}"), &|p| {
             p.conditioned_gain = g
@@ -159,6 +165,8 @@ pub struct Row {
     pub all_side: usize,
     /// Median static-light starts reached of 20 (approach rows only).
     pub approach_reached: Option<f64>,
+    /// Median mean distance to the moving light, m (approach rows only).
+    pub follow_distance: Option<f64>,
     /// Trials.
     pub trials: usize,
 }
@@ -208,6 +216,9 @@ pub fn run(ctx: &Ctx) -> Report {
             );
             super::wander::bars(&judged)
         };
+        let approach = var
+            .approach
+            .then(|| super::approach::median_approach(&var.params, ctx.seed, ctx.trials));
         let row = Row {
             variant: var.name.clone(),
             untrained: curve.points.first().map_or(0.0, |p| p.median),
@@ -223,9 +234,8 @@ pub fn run(ctx: &Ctx) -> Report {
                 .filter(|t| fig12::every_side_cs_selective(t.controller.state(), &headings))
                 .count(),
             trials: trials.len(),
-            approach_reached: var
-                .approach
-                .then(|| super::approach::median_reached(&var.params, ctx.seed, ctx.trials)),
+            approach_reached: approach.map(|a| a.0),
+            follow_distance: approach.map(|a| a.1),
         };
         (row, curve.clone())
     });
@@ -283,6 +293,7 @@ pub fn run(ctx: &Ctx) -> Report {
             r.selectivity.to_string(),
             r.all_side.to_string(),
             r.approach_reached.map_or(String::new(), |a| a.to_string()),
+            r.follow_distance.map_or(String::new(), |a| a.to_string()),
             r.trials.to_string(),
         ]
     });
@@ -309,6 +320,7 @@ pub fn run(ctx: &Ctx) -> Report {
                     "selectivity",
                     "all_side",
                     "approach_reached",
+                    "follow_distance",
                     "trials",
                 ],
                 table,
