@@ -14,61 +14,29 @@ import time
 import pytest
 
 import arena
+import trials
 from conftest import ROOT, cargo_bin, free_port
-from doors import FmuBrain, ZenohBrain
 
-SEEDS = range(1, 11)
-STEPS = 500
-TRAIN_GUARD = 60_000  # control periods: a trial that has not trained by then fails
+SEEDS = range(1, 21)  # Fig 13's 20 trials, seeds 1-20 (issue 18)
 # Fig 13's bars are a median of at most 10 contact steps per 500 and at least
 # 75% of the Braitenberg avoider's cells. With the default Params the e-puck
-# meets the first at the edge (medians of 9.5 to 10 over runs) and reaches
-# 74-75% of the second (64-70% before `escape`; docs/findings.md, BENCHMARKS.md
-# "One default"): both at the edge. These tests hold what is met
-# with margin for Enki's run-to-run noise: it avoids (the untrained robot
-# sticks at about 500), and it wanders (turning in place covers 1-2 cells,
-# under a tenth of the avoider's).
+# meets the first at the edge (medians of 7.5 to 11 over runs of 20 seeds) and
+# reaches 65-78% of the second (docs/findings.md, BENCHMARKS.md "One
+# default"): both at the edge. These tests hold what is met with margin for
+# Enki's run-to-run noise: it avoids (the untrained robot sticks at about
+# 500), and it wanders (turning in place covers 1-2 cells, under a tenth of
+# the avoider's).
 MAX_CONTACT_STEPS = 20
 MIN_COVERAGE = 0.5
 OUT = ROOT / "target" / "enki"
 
 
-def train(brain, seed):
-    """Run the door's protocol in an arena from `seed`'s start until it says
-    training is over; the count of control periods it took."""
-    a = arena.Arena(seed)
-    for step in range(TRAIN_GUARD):
-        if brain.trained():
-            return step
-        readings, contact = a.sense()
-        left, right = brain(readings, contact)
-        a.drive(left, right)
-    raise AssertionError(f"seed {seed}: not trained after {TRAIN_GUARD} periods ({brain.training_collisions()} collisions)")
-
-
-def start(seed):
-    """The evaluation start of trial `seed` (not its training start)."""
-    return 1000 * seed + 60
-
-
-def judge(make_brain):
-    """Train and wander one brain per seed; per seed (contacts, cells,
-    Braitenberg contacts, Braitenberg cells) and trial 1's two paths."""
-    out, paths = [], None
-    for seed in SEEDS:
-        brain = make_brain(seed)
-        try:
-            train(brain, seed)
-            assert brain.training_collisions() == 60, brain.training_collisions()
-            brain.learning(False)
-            contacts, cells, path = arena.run(start(seed), brain, STEPS)
-        finally:
-            brain.close()
-        b_contacts, b_cells, b_path = arena.run(start(seed), lambda r, c: arena.braitenberg(r), STEPS)
-        out.append((contacts, cells, b_contacts, b_cells))
-        if paths is None:
-            paths = (path, b_path)
-    return out, paths
+def judge(door, where):
+    """Train and wander one brain per seed, two at a time; per seed
+    (contacts, cells, Braitenberg contacts, Braitenberg cells) and trial 1's
+    two paths."""
+    res = trials.spread(trials.trained, [(door, where, seed) for seed in SEEDS])
+    return [r[:4] for r in res], (res[0][4], res[0][5])
 
 
 def bars(results):
@@ -97,7 +65,7 @@ def draw(name, paths):
 
 
 def test_the_braitenberg_baseline_is_near_collision_free_and_covers_the_arena():
-    res = [arena.run(start(seed), lambda r, c: arena.braitenberg(r), STEPS) for seed in SEEDS]
+    res = trials.spread(trials.braitenberg, list(SEEDS))
     contacts = arena.median([r[0] for r in res])
     cells = arena.median([r[1] for r in res])
     assert contacts <= 2, [r[0] for r in res]
@@ -108,19 +76,13 @@ def test_the_braitenberg_baseline_is_near_collision_free_and_covers_the_arena():
 def test_the_untrained_network_sticks_at_its_first_obstacle(dist):
     """The reference for learning: an untrained controller (no get-free
     manoeuvre: `train` off) pushes against what it meets."""
-    res = []
-    for seed in SEEDS:
-        brain = FmuBrain(dist, f"untrained{seed}", seed, train=False)
-        try:
-            res.append(arena.run(start(seed), brain, STEPS)[0])
-        finally:
-            brain.close()
+    res = trials.spread(trials.untrained, [("fmu", dist, seed) for seed in SEEDS])
     assert arena.median(res) >= 150, res
 
 
-def check(door, make_brain):
+def check(door, where):
     """Judge a door, draw trial 1's paths, and hold the bars."""
-    results, paths = judge(make_brain)
+    results, paths = judge(door, where)
     draw(f"paths_epuck_{door}", paths)
     contacts, coverage = bars(results)
     print(f"{door}: median contact steps {contacts}, coverage {coverage:.2f} of the Braitenberg avoider's; {results}")
@@ -129,7 +91,7 @@ def check(door, make_brain):
 
 
 def test_the_epuck_trained_through_the_controller_fmu_wanders_without_touching(dist):
-    check("fmu", lambda seed: FmuBrain(dist, f"fmu{seed}", seed))
+    check("fmu", dist)
 
 
 @pytest.fixture
@@ -146,4 +108,4 @@ def service(tmp_path):
 
 
 def test_the_epuck_trained_through_the_zenoh_service_wanders_without_touching(service):
-    check("zenoh", lambda seed: ZenohBrain(service, f"epuck{seed}", seed))
+    check("zenoh", service)
