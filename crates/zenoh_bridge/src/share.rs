@@ -119,16 +119,11 @@ pub fn put(s: &zenoh::Session, keys: &Keys, own: &Mutex<Store>, states: Vec<Shar
     }
 }
 
-/// The newest state the storages hold for `robot` (every storage's copy,
-/// [`SharedState::newest`]); None if none holds one or none answered.
-pub fn fetch(s: &zenoh::Session, keys: &Keys, robot: &str) -> Option<SharedState> {
-    fetch_many(s, keys, &[robot]).pop().flatten()
-}
-
-/// [`fetch`] for several robots at once: every get is sent before any
-/// reply is awaited, so a batch costs one round trip, not one per robot
-/// (the robots a member takes over on a death, or a fleet's first frames).
-/// One answer per robot, in order.
+/// The newest state the storages hold for each of `robots` (every storage's
+/// copy, [`SharedState::newest`]; None if none holds one or none answered).
+/// Every get is sent before any reply is awaited, so a batch costs one round
+/// trip, not one per robot (the robots a member takes over on a death, or a
+/// fleet's first frames). One answer per robot, in order.
 pub fn fetch_many(s: &zenoh::Session, keys: &Keys, robots: &[&str]) -> Vec<Option<SharedState>> {
     let (tx, replies) = std::sync::mpsc::channel();
     for (i, robot) in robots.iter().enumerate() {
