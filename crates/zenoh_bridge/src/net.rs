@@ -3,7 +3,7 @@
 //! and a timer thread for the watchdog, `status` and periodic saves. Sync
 //! zenoh API (`Wait`), a FIFO channel and a worker thread per declaration.
 
-use crate::service::{Admission, Answer, Config, Service, save_snapshots};
+use crate::service::{Admission, Answer, Claim, Config, Service, save_snapshots};
 use crate::share::{Membership, Storage};
 use operant_zenoh_wire::messages::{Cmd, SharedState};
 pub use operant_zenoh_wire::options::{Options, zenoh_config};
@@ -219,8 +219,9 @@ fn make_and_answer(
                 (true, _) => Ok(None),
                 (false, false) => Ok(Some(g.maker(&q.robot))),
                 (false, true) => match g.claim(&q.robot, shared, q.now) {
-                    Some(m) => Ok(Some(m)),
-                    None => {
+                    Claim::Make(m) => Ok(Some(*m)),
+                    Claim::Kept => Ok(None),
+                    Claim::Wait => {
                         g.made(&q.robot);
                         Err(())
                     }
@@ -387,14 +388,20 @@ pub fn serve(o: &Options, mut config: Config) -> Result<Running, String> {
                     batch.push(q);
                 }
                 // In a fleet, the robots not held here, each once (a
-                // robot's later frames wait behind its first).
-                let Ok(mut wanted) = svc.lock().map(|g| {
+                // robot's later frames wait behind its first), and the
+                // state held here of those back after a silence.
+                let Ok((mut wanted, held)) = svc.lock().map(|g| {
                     let in_fleet = g.fleet().is_some();
-                    batch
+                    let wanted: Vec<&str> = batch
                         .iter()
                         .filter(|q| in_fleet && !g.robots.contains_key(&q.robot))
                         .map(|q| q.robot.as_str())
-                        .collect::<Vec<&str>>()
+                        .collect();
+                    let held: HashMap<String, SharedState> = wanted
+                        .iter()
+                        .filter_map(|r| Some((r.to_string(), g.resumed_state(r)?)))
+                        .collect();
+                    (wanted, held)
                 }) else {
                     continue;
                 };
@@ -403,20 +410,27 @@ pub fn serve(o: &Options, mut config: Config) -> Result<Running, String> {
                 // This member's own storage first: it holds every state put
                 // since it joined, so a dead member's robots are taken from
                 // it at once. Only robots it has no copy of (it joined after
-                // their last put, or none was ever put) are fetched.
+                // their last put, or none was ever put) are fetched, and
+                // those back after a silence: while this member heard
+                // nothing, its storage may have missed newer puts too.
                 let mut fetched: HashMap<String, Option<SharedState>> = HashMap::new();
                 if let Some(g) = own.as_ref().and_then(|o| o.lock().ok()) {
                     wanted.retain(|r| match g.get(r) {
-                        Some(state) => {
+                        Some(state) if !held.contains_key(*r) => {
                             fetched.insert(r.to_string(), Some(state.clone()));
                             false
                         }
-                        None => true,
+                        _ => true,
                     });
                 }
                 if !wanted.is_empty() {
                     let states = crate::share::fetch_many(&s, &k, &wanted);
                     fetched.extend(wanted.iter().map(|r| r.to_string()).zip(states));
+                }
+                for (r, mine) in held {
+                    let theirs = fetched.remove(&r).flatten();
+                    let newest = SharedState::newest(theirs.into_iter().chain([mine]));
+                    fetched.insert(r, newest);
                 }
                 for q in batch {
                     let shared = fetched.get_mut(&q.robot).and_then(Option::take);

@@ -160,6 +160,22 @@ pub struct Service {
     /// Robots this service owns but whose old owner, alive, has not let
     /// them go yet: since when (s).
     waiting: HashMap<String, f64>,
+    /// In a fleet, robots whose frames came back after the watchdog marked
+    /// them stale, held aside until claimed again through the storages:
+    /// another member may have answered them meanwhile (a partition that
+    /// healed), and answering from this copy would answer frames twice.
+    resumed: HashMap<String, Robot>,
+}
+
+/// What claiming a robot in a fleet decided ([`Service::claim`]).
+pub enum Claim {
+    /// Make it from this (the newest shared state, or none).
+    Make(Box<Maker>),
+    /// It is held here again, as it was: nobody answered it meanwhile.
+    Kept,
+    /// Its old owner, alive, still holds it, or another member owns it
+    /// now: not answered here; its next frame asks again.
+    Wait,
 }
 
 /// What forgetting silent robots produced ([`Service::forget`]).
@@ -266,6 +282,7 @@ impl Service {
             dormant: HashMap::new(),
             reserved: HashMap::new(),
             waiting: HashMap::new(),
+            resumed: HashMap::new(),
         }
     }
 
@@ -277,6 +294,16 @@ impl Service {
     pub fn admit(&mut self, robot: &str) -> Admission {
         if self.fleet.as_ref().is_some_and(|f| !f.owns(robot)) {
             return Admission::Elsewhere;
+        }
+        if self.fleet.is_some()
+            && self.robots.get(robot).is_some_and(|r| r.stale)
+            && let Some(r) = self.robots.remove(robot)
+        {
+            // Back after a silence: claimed again through the storages,
+            // from the maker, like a new robot.
+            self.resumed.insert(robot.to_string(), r);
+            self.reserved.insert(robot.to_string(), 1);
+            return Admission::Queue;
         }
         if let Some(n) = self.reserved.get_mut(robot) {
             *n += 1;
@@ -405,20 +432,47 @@ impl Service {
             .collect();
         self.dormant.retain(|id, _| f.owns(id));
         self.waiting.retain(|id, _| f.owns(id));
-        gone.iter()
+        let aside: Vec<String> = self
+            .resumed
+            .keys()
+            .filter(|id| !f.owns(id))
+            .cloned()
+            .collect();
+        let mut out: Vec<SharedState> = gone
+            .iter()
             .filter_map(|id| {
                 let r = self.robots.remove(id)?;
                 (r.frames > 0).then(|| self.shared_state(id, &r, true))?
             })
-            .collect()
+            .collect();
+        out.extend(aside.iter().filter_map(|id| {
+            let r = self.resumed.remove(id)?;
+            (r.frames > 0).then(|| self.shared_state(id, &r, true))?
+        }));
+        out
+    }
+
+    /// A robot held aside after a silence ([`Service::admit`]): its state
+    /// as held here, to weigh against the storages' copies.
+    pub fn resumed_state(&self, robot: &str) -> Option<SharedState> {
+        let r = self.resumed.get(robot)?;
+        self.shared_state(robot, r, false)
     }
 
     /// What making `robot` needs in a fleet, given the newest state the
-    /// storages hold for it ([`SharedState::newest`]): a maker that
-    /// restores that state, or None while its old owner, alive, still holds
-    /// it (for at most [`HANDOFF_WAIT`] from the first frame that waited;
-    /// the frame is not answered, and the robot's next one asks again).
-    pub fn claim(&mut self, robot: &str, shared: Option<SharedState>, now: f64) -> Option<Maker> {
+    /// storages hold for it ([`SharedState::newest`], this service's own
+    /// copy of a robot back after a silence among them): a maker that
+    /// restores that state; the robot held here again if that newest state
+    /// is this service's own; or waiting while its old owner, alive, still
+    /// holds it (for at most [`HANDOFF_WAIT`] from the first frame that
+    /// waited; the frame is not answered, and the robot's next one asks
+    /// again).
+    pub fn claim(&mut self, robot: &str, shared: Option<SharedState>, now: f64) -> Claim {
+        // Owned when admitted, perhaps not now: a member joined since.
+        if self.fleet.as_ref().is_some_and(|f| !f.owns(robot)) {
+            return Claim::Wait;
+        }
+        let me = self.fleet.as_ref().map(|f| f.me().to_string());
         if let (Some(f), Some(s)) = (&self.fleet, &shared)
             && !s.released
             && s.service != f.me()
@@ -426,16 +480,25 @@ impl Service {
         {
             let since = *self.waiting.entry(robot.to_string()).or_insert(now);
             if now - since < HANDOFF_WAIT {
-                return None;
+                return Claim::Wait;
             }
         }
         self.waiting.remove(robot);
+        if let Some(r) = self.resumed.remove(robot) {
+            let ours = shared
+                .as_ref()
+                .is_none_or(|s| Some(&s.service) == me.as_ref() && s.frames <= r.frames);
+            if ours {
+                self.robots.insert(robot.to_string(), r);
+                return Claim::Kept;
+            }
+        }
         let mut m = self.maker(robot);
         if let Some(s) = shared {
             m.saved = Some(s.state);
             m.frames = s.frames;
         }
-        Some(m)
+        Claim::Make(Box::new(m))
     }
 
     /// Another service shared `s`: a robot held here with fewer frames is
@@ -454,6 +517,13 @@ impl Service {
             .is_some_and(|r| r.frames < s.frames);
         if stale {
             self.robots.remove(&s.robot);
+        }
+        if self
+            .resumed
+            .get(&s.robot)
+            .is_some_and(|r| r.frames < s.frames)
+        {
+            self.resumed.remove(&s.robot);
         }
         stale
     }
@@ -483,8 +553,12 @@ impl Service {
     /// Every held robot's state, released, the most recently stepped first
     /// (on the way out of a fleet; empty when standalone).
     pub fn release_all(&self) -> Vec<SharedState> {
-        let mut live: Vec<(&String, &Robot)> =
-            self.robots.iter().filter(|(_, r)| r.frames > 0).collect();
+        let mut live: Vec<(&String, &Robot)> = self
+            .robots
+            .iter()
+            .chain(&self.resumed)
+            .filter(|(_, r)| r.frames > 0)
+            .collect();
         live.sort_by(|a, b| b.1.last_frame.total_cmp(&a.1.last_frame));
         live.into_iter()
             .filter_map(|(id, r)| self.shared_state(id, r, true))
@@ -748,6 +822,7 @@ impl Service {
         let mut live: Vec<(&String, &Robot)> = self
             .robots
             .iter()
+            .chain(&self.resumed)
             .filter(|(_, r)| r.frames != r.saved_frames)
             .collect();
         live.sort_by(|a, b| b.1.last_frame.total_cmp(&a.1.last_frame));

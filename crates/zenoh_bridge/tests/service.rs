@@ -1,7 +1,9 @@
 //! The service without the network: frames, bad input, watchdog, control, persistence.
 
 use operant_zenoh::messages::Sense;
-use operant_zenoh::service::{Admission, Answer, Config, Forgotten, Format, HANDOFF_WAIT, Service};
+use operant_zenoh::service::{
+    Admission, Answer, Claim, Config, Forgotten, Format, HANDOFF_WAIT, Service,
+};
 
 fn frame(seq: u64, collision: bool) -> Vec<u8> {
     serde_json::to_vec(&Sense {
@@ -513,11 +515,11 @@ fn a_fleet_member_answers_only_its_share_and_lets_a_robot_go_when_a_member_joins
     assert!(alone.robots.is_empty());
     assert_eq!(alone.admit(&x), Admission::Elsewhere);
     // b takes it from that state at once: learning and frame count go on.
-    let m = b
-        .claim(&x, Some(r.clone()), 0.0)
-        .expect("released: taken at once");
+    let Claim::Make(m) = b.claim(&x, Some(r.clone()), 0.0) else {
+        panic!("released: taken at once");
+    };
     let made = m.make(None);
-    b.adopt(&x, m, made);
+    b.adopt(&x, *m, made);
     assert!(matches!(
         b.on_sense(&x, &frame(41, false), 0.1),
         Answer::Cmd(_)
@@ -535,22 +537,100 @@ fn a_new_owner_waits_for_a_live_holder_to_let_go_but_not_for_a_dead_one() {
     assert!(!held.released);
     let mut b = member_of_fleet("b", &["a"]);
     // a is alive and still holds x: b leaves its frames unanswered...
-    assert!(b.claim(&x, Some(held.clone()), 10.0).is_none());
-    assert!(
-        b.claim(&x, Some(held.clone()), 10.0 + HANDOFF_WAIT * 0.9)
-            .is_none()
-    );
+    assert!(matches!(b.claim(&x, Some(held.clone()), 10.0), Claim::Wait));
+    assert!(matches!(
+        b.claim(&x, Some(held.clone()), 10.0 + HANDOFF_WAIT * 0.9),
+        Claim::Wait
+    ));
     // ...for at most HANDOFF_WAIT, then takes the last shared state.
-    assert!(
-        b.claim(&x, Some(held.clone()), 10.0 + HANDOFF_WAIT)
-            .is_some()
-    );
+    assert!(matches!(
+        b.claim(&x, Some(held.clone()), 10.0 + HANDOFF_WAIT),
+        Claim::Make(_)
+    ));
     // A holder that died (its token gone) is not waited for.
     let mut c = member_of_fleet("b", &["a"]);
     c.member("a", false);
-    assert!(c.claim(&x, Some(held.clone()), 0.0).is_some());
+    assert!(matches!(
+        c.claim(&x, Some(held.clone()), 0.0),
+        Claim::Make(_)
+    ));
     // Nothing shared anywhere: a new robot.
-    assert!(c.claim("fresh", None, 0.0).is_some());
+    assert!(matches!(c.claim("fresh", None, 0.0), Claim::Make(_)));
+}
+
+/// A partition that heals: a member cut off keeps its robots' controllers,
+/// and another may have answered them meanwhile. Frames back after the
+/// watchdog's silence are claimed again through the storages before any is
+/// answered, so no frame is answered by both.
+#[test]
+fn a_member_back_from_a_silence_claims_its_robots_again_before_answering() {
+    let x = robot_owned_by("a", &["a", "b"]);
+    let mut a = member_of_fleet("a", &["b"]);
+    teach(&mut a, &x, 0.0);
+    assert!(!a.watchdog(5.0).is_empty());
+    // Back: not answered from the copy held here, but queued for the maker...
+    assert_eq!(a.admit(&x), Admission::Queue);
+    assert!(!a.robots.contains_key(&x));
+    let mine = a.resumed_state(&x).expect("held aside");
+    assert_eq!((mine.service.as_str(), mine.frames), ("a", 40));
+    // ...and kept as it was when no storage has anything newer.
+    assert!(matches!(a.claim(&x, Some(mine.clone()), 5.0), Claim::Kept));
+    a.made(&x);
+    assert!(matches!(
+        a.on_sense(&x, &frame(41, false), 5.0),
+        Answer::Cmd(_)
+    ));
+    assert_eq!(a.status(&x, 5.0).unwrap().frames, 41);
+
+    // b answered x meanwhile (20 more frames) and, alive, still holds it: a
+    // waits; b lets go; a takes b's state, not its own.
+    let mut b = member_of_fleet("b", &[]);
+    teach(&mut b, &x, 0.0);
+    for k in 41..=60 {
+        b.on_sense(&x, &frame(k, false), 1.0);
+    }
+    let held = b.to_share().pop().unwrap();
+    assert_eq!((held.frames, held.released), (60, false));
+    assert!(!a.watchdog(10.0).is_empty());
+    assert_eq!(a.admit(&x), Admission::Queue);
+    let mine = a.resumed_state(&x).unwrap();
+    let newest = operant_zenoh::messages::SharedState::newest([held.clone(), mine.clone()]);
+    assert!(matches!(a.claim(&x, newest, 10.0), Claim::Wait));
+    a.made(&x);
+    let released = b.member("a", true).pop().expect("b lets x go to a");
+    assert_eq!(a.admit(&x), Admission::Queue, "still aside, asks again");
+    let newest = operant_zenoh::messages::SharedState::newest([released, mine]);
+    let Claim::Make(m) = a.claim(&x, newest, 10.1) else {
+        panic!("released: taken");
+    };
+    let made = m.make(None);
+    a.adopt(&x, *m, made);
+    a.made(&x);
+    assert!(a.resumed_state(&x).is_none());
+    assert!(matches!(
+        a.on_sense(&x, &frame(61, false), 10.1),
+        Answer::Cmd(_)
+    ));
+    assert_eq!(
+        a.status(&x, 10.1).unwrap().frames,
+        61,
+        "b's 60, then this one"
+    );
+
+    // A member that joins while a robot waits for the maker takes it: the
+    // maker answers nothing (the robot's state went out, released).
+    let y = robot_owned_by("b", &["a", "b"]);
+    let mut c = member_of_fleet("a", &[]);
+    teach(&mut c, &y, 0.0);
+    c.watchdog(5.0);
+    assert_eq!(c.admit(&y), Admission::Queue);
+    let released = c.member("b", true);
+    assert!(
+        released
+            .iter()
+            .any(|s| s.robot == y && s.released && s.frames == 40)
+    );
+    assert!(matches!(c.claim(&y, None, 5.0), Claim::Wait));
 }
 
 #[test]
