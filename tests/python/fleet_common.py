@@ -146,7 +146,10 @@ class Robots:
             self.status[st["robot"]] = (st, self.count.get(st["robot"], 0))
 
     def run(self):
-        pubs = {r: self.s.declare_publisher(f"operant/{r}/sense") for r in self.robots}
+        # Declared key expressions, as a fleet's robots would declare theirs:
+        # a router then routes each frame from a cached route instead of
+        # matching its key against every resource.
+        pubs = {r: self.s.declare_publisher(self.s.declare_keyexpr(f"operant/{r}/sense")) for r in self.robots}
         t0, seq = time.monotonic(), 0
         while not self.stop:
             seq += 1

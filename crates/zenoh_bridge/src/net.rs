@@ -46,10 +46,12 @@ struct RobotKeys {
     _sense: KeyExpr<'static>,
     cmd: zenoh::pubsub::Publisher<'static>,
     status: zenoh::pubsub::Publisher<'static>,
+    /// In a fleet: the robot's shared state goes out on it.
+    snapshot: Option<zenoh::pubsub::Publisher<'static>>,
 }
 
 impl RobotKeys {
-    fn declare(s: &zenoh::Session, k: &Keys, robot: &str) -> zenoh::Result<Self> {
+    fn declare(s: &zenoh::Session, k: &Keys, robot: &str, fleet: bool) -> zenoh::Result<Self> {
         let cmd = s.declare_keyexpr(k.key(robot, "cmd")).wait()?;
         let status = s.declare_keyexpr(k.key(robot, "status")).wait()?;
         Ok(Self {
@@ -64,7 +66,25 @@ impl RobotKeys {
                 .encoding(Encoding::APPLICATION_JSON)
                 .congestion_control(CongestionControl::Block)
                 .wait()?,
+            snapshot: if fleet {
+                Some(crate::share::declare_snapshot(s, k, robot)?)
+            } else {
+                None
+            },
         })
+    }
+}
+
+/// [`crate::share::put`]'s way out for `robot`: its declared `snapshot`
+/// publisher if it has one (the bytes are taken), else back to a plain put.
+fn put_snapshot(links: &Links, robot: &str, bytes: Vec<u8>) -> Option<Vec<u8>> {
+    let declared = links.lock().ok()?.get(robot).cloned();
+    match declared.as_ref().and_then(|r| r.snapshot.as_ref()) {
+        Some(p) => {
+            drop(p.put(bytes).wait());
+            None
+        }
+        None => Some(bytes),
     }
 }
 
@@ -127,6 +147,7 @@ fn on_sense(
     maker: &std::sync::mpsc::Sender<Queued>,
     sample: &zenoh::sample::Sample,
     now: f64,
+    fleet: bool,
 ) {
     let Some(robot) = k.robot_of(sample.key_expr().as_str(), "sense") else {
         return;
@@ -153,7 +174,7 @@ fn on_sense(
                 // that grows with the fleet and, for a thousand robots
                 // joining at once, outruns their frames. One-frame ids (a
                 // flood) never get here.
-                let declared = declared_keys(s, k, links, robot);
+                let declared = declared_keys(s, k, links, robot, fleet);
                 answer_robot(s, k, declared, robot, answer, format);
             }
         }
@@ -185,9 +206,10 @@ fn declared_keys(
     k: &Keys,
     links: &Links,
     robot: &str,
+    fleet: bool,
 ) -> Option<Arc<RobotKeys>> {
     let known = links.lock().ok()?.get(robot).cloned();
-    known.or_else(|| match RobotKeys::declare(s, k, robot) {
+    known.or_else(|| match RobotKeys::declare(s, k, robot, fleet) {
         Ok(r) => {
             let r = Arc::new(r);
             links.lock().ok()?.insert(robot.to_string(), r.clone());
@@ -363,6 +385,7 @@ pub fn serve(o: &Options, mut config: Config) -> Result<Running, String> {
         _ => None,
     };
     let own_store = fleet.as_ref().map(|(st, _)| st.store.clone());
+    let in_fleet = fleet.is_some();
     {
         let (s, k, svc, stop, links, own) = (
             session.clone(),
@@ -453,7 +476,9 @@ pub fn serve(o: &Options, mut config: Config) -> Result<Running, String> {
             .callback(move |sample| {
                 if !stop.load(Ordering::Relaxed) {
                     let now = t0.elapsed().as_secs_f64();
-                    on_sense(&s, &k, &svc, &links, &foreign, &maker, &sample, now);
+                    on_sense(
+                        &s, &k, &svc, &links, &foreign, &maker, &sample, now, in_fleet,
+                    );
                 }
             })
             .wait()
@@ -630,7 +655,7 @@ pub fn serve(o: &Options, mut config: Config) -> Result<Running, String> {
                         if spent.elapsed() > budget {
                             break;
                         }
-                        match RobotKeys::declare(&s, &k, &id) {
+                        match RobotKeys::declare(&s, &k, &id, own.is_some()) {
                             Ok(r) => drop(links.lock().map(|mut l| l.insert(id, Arc::new(r)))),
                             Err(e) => eprintln!("operant-zenoh: declaring {id}'s keys: {e}"),
                         }
@@ -663,8 +688,9 @@ pub fn serve(o: &Options, mut config: Config) -> Result<Running, String> {
                     }
                 }
                 if let Some(own) = &own {
-                    crate::share::put(&s, &k, own, released);
-                    crate::share::put(&s, &k, own, shared);
+                    let declared = |r: &str, b| put_snapshot(&links, r, b);
+                    crate::share::put(&s, &k, own, released, declared);
+                    crate::share::put(&s, &k, own, shared, declared);
                 }
                 if !pending.is_empty() {
                     let (done, r) = save_snapshots(&pending, Duration::from_secs(1));
@@ -747,7 +773,13 @@ impl Running {
                 if start.elapsed() >= self.save_budget {
                     break;
                 }
-                crate::share::put(&self.session, &self.keys, &storage.store, vec![state]);
+                crate::share::put(
+                    &self.session,
+                    &self.keys,
+                    &storage.store,
+                    vec![state],
+                    |_, b| Some(b),
+                );
             }
         }
         let (n, left) = self

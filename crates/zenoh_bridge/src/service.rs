@@ -473,10 +473,13 @@ impl Service {
             return Claim::Wait;
         }
         let me = self.fleet.as_ref().map(|f| f.me().to_string());
+        // A member back from a silence may not have heard the holder's
+        // token again yet: the holder is waited for as if alive.
+        let back = self.resumed.contains_key(robot);
         if let (Some(f), Some(s)) = (&self.fleet, &shared)
             && !s.released
             && s.service != f.me()
-            && f.is_live(&s.service)
+            && (back || f.is_live(&s.service))
         {
             let since = *self.waiting.entry(robot.to_string()).or_insert(now);
             if now - since < HANDOFF_WAIT {

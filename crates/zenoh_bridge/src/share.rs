@@ -101,22 +101,45 @@ fn decode(bytes: &[u8]) -> Option<SharedState> {
 }
 
 /// Put `states` for the storages (each into `own` first, so this member's
-/// storage holds its own puts whatever zenoh's local delivery does).
-pub fn put(s: &zenoh::Session, keys: &Keys, own: &Mutex<Store>, states: Vec<SharedState>) {
+/// storage holds its own puts whatever zenoh's local delivery does), on the
+/// robot's declared `snapshot` publisher where `declared` has one (a put on
+/// an undeclared key is matched against every resource, by this session
+/// and by every router on the way), else on its key.
+pub fn put(
+    s: &zenoh::Session,
+    keys: &Keys,
+    own: &Mutex<Store>,
+    states: Vec<SharedState>,
+    declared: impl Fn(&str, Vec<u8>) -> Option<Vec<u8>>,
+) {
     for state in states {
         let Ok(bytes) = serde_json::to_vec(&state) else {
             continue;
         };
-        let key = keys.key(&state.robot, "snapshot");
+        let robot = state.robot.clone();
         if let Ok(mut g) = own.lock() {
             g.insert(state);
         }
-        let _ = s
-            .put(key, bytes)
-            .encoding(Encoding::APPLICATION_JSON)
-            .congestion_control(CongestionControl::Block)
-            .wait();
+        if let Some(bytes) = declared(&robot, bytes) {
+            let _ = s
+                .put(keys.key(&robot, "snapshot"), bytes)
+                .encoding(Encoding::APPLICATION_JSON)
+                .congestion_control(CongestionControl::Block)
+                .wait();
+        }
     }
+}
+
+/// A robot's declared `snapshot` publisher, as [`put`] wants it.
+pub fn declare_snapshot(
+    s: &zenoh::Session,
+    keys: &Keys,
+    robot: &str,
+) -> zenoh::Result<zenoh::pubsub::Publisher<'static>> {
+    s.declare_publisher(keys.key(robot, "snapshot"))
+        .encoding(Encoding::APPLICATION_JSON)
+        .congestion_control(CongestionControl::Block)
+        .wait()
 }
 
 /// The newest state the storages hold for each of `robots` (every storage's
@@ -219,7 +242,7 @@ pub fn join(
             };
             if !released.is_empty() {
                 let ids: Vec<String> = released.iter().map(|r| r.robot.clone()).collect();
-                put(&session, &k, &own, released);
+                put(&session, &k, &own, released, |_, b| Some(b));
                 dropped(&ids);
             }
         })

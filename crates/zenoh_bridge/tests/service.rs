@@ -617,6 +617,19 @@ fn a_member_back_from_a_silence_claims_its_robots_again_before_answering() {
         "b's 60, then this one"
     );
 
+    // Back from a partition, a member may not have heard the holder's token
+    // again yet: it waits for the holder as if alive.
+    let mut d = member_of_fleet("a", &[]);
+    teach(&mut d, &x, 0.0);
+    d.watchdog(5.0);
+    assert_eq!(d.admit(&x), Admission::Queue);
+    assert!(!d.fleet().unwrap().is_live("b"));
+    assert!(matches!(d.claim(&x, Some(held.clone()), 5.0), Claim::Wait));
+    assert!(matches!(
+        d.claim(&x, Some(held.clone()), 5.0 + HANDOFF_WAIT),
+        Claim::Make(_)
+    ));
+
     // A member that joins while a robot waits for the maker takes it: the
     // maker answers nothing (the robot's state went out, released).
     let y = robot_owned_by("b", &["a", "b"]);
