@@ -86,13 +86,12 @@ fn literal_params_learn_on_every_firing_and_still_bound_weights() {
     assert!(zm.iter().all(|&z| (-1.0..=0.0).contains(&z)));
 }
 
-#[test]
-fn eq11_rewarded_left_turn_toward_light_fig5() {
-    let mut c = khepera(Params::default());
-    let left_turn = 5;
-    let angle = c.target_angle_for_node(left_turn);
+/// Rewarded ten times for turning on `node` as the light appears at the
+/// left (darkness, then light: a rise), then shown that light with
+/// learning off; the command after ten such steps.
+fn reward_turn_then_show_light(c: &mut Controller, node: usize) -> operant_core::MotorCommand {
+    let angle = c.target_angle_for_node(node);
     for _ in 0..10 {
-        // Darkness, then the light appears at the left while turning left: a rise in light.
         for _ in 0..3 {
             c.step(&common::khepera(CLEAR, DARK, false, angle)).unwrap();
         }
@@ -100,36 +99,6 @@ fn eq11_rewarded_left_turn_toward_light_fig5() {
             .unwrap();
         assert!(c.diagnostics().reward);
         assert_eq!(c.diagnostics().winner_drive, Some(Drive::Pleasure));
-    }
-    assert!(
-        c.state()
-            .zm_pleasure
-            .iter()
-            .all(|&z| (0.0..=1.0).contains(&z))
-    );
-    c.set_learning(false);
-    let mut cmd = Default::default();
-    for _ in 0..10 {
-        cmd = c
-            .step(&common::khepera(CLEAR, LIGHT_LEFT, false, 0.0))
-            .unwrap();
-    }
-    assert!(cmd.pleasure > 0.0);
-    assert!(cmd.omega > 0.0, "turns toward the light: {}", cmd.omega);
-}
-
-/// Rewarded for the hardest left turn with the light at the left, then
-/// shown that light with learning off.
-fn approach_after_reward(params: Params) -> operant_core::MotorCommand {
-    let mut c = khepera(params);
-    let hard_left = c.params().nodes - 1;
-    let angle = c.target_angle_for_node(hard_left);
-    for _ in 0..10 {
-        for _ in 0..3 {
-            c.step(&common::khepera(CLEAR, DARK, false, angle)).unwrap();
-        }
-        c.step(&common::khepera(CLEAR, LIGHT_LEFT, false, angle))
-            .unwrap();
     }
     c.set_learning(false);
     let mut cmd = Default::default();
@@ -140,6 +109,28 @@ fn approach_after_reward(params: Params) -> operant_core::MotorCommand {
         assert_eq!(c.diagnostics().winner_drive, Some(Drive::Pleasure));
     }
     cmd
+}
+
+#[test]
+fn eq11_rewarded_left_turn_toward_light_fig5() {
+    let mut c = khepera(Params::default());
+    let cmd = reward_turn_then_show_light(&mut c, 5);
+    assert!(
+        c.state()
+            .zm_pleasure
+            .iter()
+            .all(|&z| (0.0..=1.0).contains(&z))
+    );
+    assert!(cmd.pleasure > 0.0);
+    assert!(cmd.omega > 0.0, "turns toward the light: {}", cmd.omega);
+}
+
+/// Rewarded for the hardest left turn with the light at the left, then
+/// shown that light with learning off.
+fn approach_after_reward(params: Params) -> operant_core::MotorCommand {
+    let mut c = khepera(params);
+    let hard_left = c.params().nodes - 1;
+    reward_turn_then_show_light(&mut c, hard_left)
 }
 
 /// In approach eq 9's excitatory Gaussian is eq 8's, as printed (Fig 5): the

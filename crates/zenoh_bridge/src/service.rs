@@ -424,32 +424,24 @@ impl Service {
             return Vec::new();
         }
         let f = f.clone();
-        let gone: Vec<String> = self
+        self.dormant.retain(|id, _| f.owns(id));
+        self.waiting.retain(|id, _| f.owns(id));
+        // The robots held, and those held aside after a silence.
+        let ids: Vec<String> = self
             .robots
             .keys()
             .filter(|id| !f.owns(id))
             .cloned()
             .collect();
-        self.dormant.retain(|id, _| f.owns(id));
-        self.waiting.retain(|id, _| f.owns(id));
-        let aside: Vec<String> = self
-            .resumed
-            .keys()
-            .filter(|id| !f.owns(id))
-            .cloned()
-            .collect();
-        let mut out: Vec<SharedState> = gone
+        let gone: Vec<(String, Robot)> = ids
             .iter()
-            .filter_map(|id| {
-                let r = self.robots.remove(id)?;
-                (r.frames > 0).then(|| self.shared_state(id, &r, true))?
-            })
+            .filter_map(|id| self.robots.remove_entry(id))
+            .chain(self.resumed.extract_if(|id, _| !f.owns(id)))
             .collect();
-        out.extend(aside.iter().filter_map(|id| {
-            let r = self.resumed.remove(id)?;
-            (r.frames > 0).then(|| self.shared_state(id, &r, true))?
-        }));
-        out
+        gone.iter()
+            .filter(|(_, r)| r.frames > 0)
+            .filter_map(|(id, r)| self.shared_state(id, r, true))
+            .collect()
     }
 
     /// A robot held aside after a silence ([`Service::admit`]): its state
