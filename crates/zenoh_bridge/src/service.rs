@@ -302,7 +302,7 @@ impl Service {
             // Back after a silence: claimed again through the storages,
             // from the maker, like a new robot.
             self.resumed.insert(robot.to_string(), r);
-            self.reserved.insert(robot.to_string(), 1);
+            *self.reserved.entry(robot.to_string()).or_insert(0) += 1;
             return Admission::Queue;
         }
         if let Some(n) = self.reserved.get_mut(robot) {
@@ -484,6 +484,8 @@ impl Service {
                 .as_ref()
                 .is_none_or(|s| Some(&s.service) == me.as_ref() && s.frames <= r.frames);
             if ours {
+                // Claimed: its next frames are a live robot's again.
+                let r = Robot { stale: false, ..r };
                 self.robots.insert(robot.to_string(), r);
                 return Claim::Kept;
             }

@@ -575,7 +575,10 @@ fn a_member_back_from_a_silence_claims_its_robots_again_before_answering() {
     assert_eq!((mine.service.as_str(), mine.frames), ("a", 40));
     // ...and kept as it was when no storage has anything newer.
     assert!(matches!(a.claim(&x, Some(mine.clone()), 5.0), Claim::Kept));
+    assert_eq!(a.admit(&x), Admission::Queue, "its queued frame first");
     a.made(&x);
+    a.made(&x);
+    assert_eq!(a.admit(&x), Admission::Live, "claimed: live again");
     assert!(matches!(
         a.on_sense(&x, &frame(41, false), 5.0),
         Answer::Cmd(_)
