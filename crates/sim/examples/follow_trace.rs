@@ -14,22 +14,19 @@ fn main() {
     let still = Scenario::builtin("khepera_light").unwrap();
     let moving = Scenario::builtin("khepera_moving_light").unwrap();
     if std::env::var("SUMMARY").is_ok() {
-        // reproduce's numbers: seeds seed..seed+5, follow from seed + 7.
+        // reproduce's numbers: seeds seed..seed+5.
         let f: Vec<(f64, usize)> = operant_sim::par::map(5, |t| {
             let s = seed + t as u64;
-            let (ctl, _) = approach::train(&params, &body, &still, 20_000, s);
-            let r = approach::reach(&ctl, &body, &still, 20, 3000, 0.05, s * 100).reached;
-            (
-                approach::follow(&ctl, &body, &moving, 500, 3000, s + 7).0,
-                r,
-            )
+            let (ctl, _) = approach::train(&params, &body, &still, approach::TRAIN_STEPS, s);
+            let t = approach::tests(&ctl, &body, &still, &moving, s);
+            (t.follow, t.reach.reached)
         });
         let mut m: Vec<f64> = f.iter().map(|x| x.0).collect();
         m.sort_by(f64::total_cmp);
         println!("follow median {:.3} per trial {:?}", m[2], f);
         return;
     }
-    let (ctl, rewards) = approach::train(&params, &body, &still, 20_000, seed);
+    let (ctl, rewards) = approach::train(&params, &body, &still, approach::TRAIN_STEPS, seed);
     let st = ctl.state();
     let n = params.nodes;
     let np = ctl.layout().proximity.len();

@@ -8,6 +8,17 @@ use crate::{Body, Scenario, World};
 use operant_core::{Controller, Params};
 use serde::Serialize;
 
+/// Training steps in the light arena before Fig 15's tests.
+pub const TRAIN_STEPS: usize = 20_000;
+/// Step budget for reaching the static light from one start.
+pub const BUDGET: usize = 3_000;
+/// Reached: the robot's centre within this of the light, m.
+pub const REACH: f64 = 0.05;
+/// Static-light starts per trial.
+pub const STARTS: usize = 20;
+/// Moving light: steps before the distance counts, and steps that count.
+pub const FOLLOW: (usize, usize) = (500, 3_000);
+
 /// Train from zero weights with the section 5 protocol for `steps` steps.
 /// Returns the controller and the number of reward UCSs seen.
 pub fn train(
@@ -105,4 +116,33 @@ pub fn follow(
         }
     }
     (sum / steps.max(1) as f64, path)
+}
+
+/// Fig 15's two tests of one trained controller, as `reproduce` runs them.
+#[derive(Debug, Clone)]
+pub struct Tests {
+    /// The static light from [`STARTS`] random starts.
+    pub reach: Reach,
+    /// Mean distance to the moving light, m.
+    pub follow: f64,
+    /// Robot and light positions of the follow run (see [`follow`]).
+    pub path: Vec<[f64; 4]>,
+}
+
+/// Run Fig 15's tests of `ctl` for trial `seed`: the static-light starts from
+/// seed `seed * 100`, the moving light from seed `seed + 7`.
+pub fn tests(
+    ctl: &Controller,
+    body: &Body,
+    still: &Scenario,
+    moving: &Scenario,
+    seed: u64,
+) -> Tests {
+    let reach = reach(ctl, body, still, STARTS, BUDGET, REACH, seed * 100);
+    let (follow, path) = follow(ctl, body, moving, FOLLOW.0, FOLLOW.1, seed + 7);
+    Tests {
+        reach,
+        follow,
+        path,
+    }
 }

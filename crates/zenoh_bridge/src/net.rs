@@ -414,7 +414,6 @@ pub fn serve(o: &Options, mut config: Config) -> Result<Running, String> {
                 // robot's later frames wait behind its first), and the
                 // state held here of those back after a silence.
                 let Ok((mut wanted, held)) = svc.lock().map(|g| {
-                    let in_fleet = g.fleet().is_some();
                     let wanted: Vec<&str> = batch
                         .iter()
                         .filter(|q| in_fleet && !g.robots.contains_key(&q.robot))

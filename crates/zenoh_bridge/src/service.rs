@@ -464,7 +464,6 @@ impl Service {
         if self.fleet.as_ref().is_some_and(|f| !f.owns(robot)) {
             return Claim::Wait;
         }
-        let me = self.fleet.as_ref().map(|f| f.me().to_string());
         // A member back from a silence may not have heard the holder's
         // token again yet: the holder is waited for as if alive.
         let back = self.resumed.contains_key(robot);
@@ -480,9 +479,10 @@ impl Service {
         }
         self.waiting.remove(robot);
         if let Some(r) = self.resumed.remove(robot) {
+            let mine = |s: &SharedState| self.fleet.as_ref().is_some_and(|f| s.service == f.me());
             let ours = shared
                 .as_ref()
-                .is_none_or(|s| Some(&s.service) == me.as_ref() && s.frames <= r.frames);
+                .is_none_or(|s| mine(s) && s.frames <= r.frames);
             if ours {
                 // Claimed: its next frames are a live robot's again.
                 let r = Robot { stale: false, ..r };

@@ -4,14 +4,8 @@
 use super::{Ctx, builtin, median};
 use crate::plot::{Figure, Path2};
 use crate::report::{Claim, Plot, Report, csv};
-use operant_sim::{Body, approach, par};
-
-/// Training steps in the light arena.
-pub const TRAIN_STEPS: usize = 20_000;
-/// Step budget for reaching the static light from one start.
-pub const BUDGET: usize = 3_000;
-/// Reached: the robot's centre within this of the light, m.
-pub const REACH: f64 = 0.05;
+use operant_sim::approach::{self, BUDGET, REACH, TRAIN_STEPS};
+use operant_sim::{Body, par};
 
 /// Medians over `trials` seeds of the static-light starts reached (of 20)
 /// and of the mean distance to the moving light, m: the sweep's approach columns.
@@ -22,9 +16,8 @@ pub fn median_approach(params: &operant_core::Params, seed: u64, trials: usize) 
     let r = par::map(trials, |t| {
         let s = seed + t as u64;
         let (ctl, _) = approach::train(params, &body, &still, TRAIN_STEPS, s);
-        let reached = approach::reach(&ctl, &body, &still, 20, BUDGET, REACH, s * 100).reached;
-        let (follow, _) = approach::follow(&ctl, &body, &moving, 500, 3000, s + 7);
-        (reached as f64, follow)
+        let t = approach::tests(&ctl, &body, &still, &moving, s);
+        (t.reach.reached as f64, t.follow)
     });
     let (reached, follow): (Vec<f64>, Vec<f64>) = r.into_iter().unzip();
     (median(&reached), median(&follow))
@@ -39,11 +32,11 @@ pub fn run(ctx: &Ctx) -> Report {
         let seed = ctx.seed + t as u64;
         let (ctl, rewards) = approach::train(&ctx.params, &body, &still, TRAIN_STEPS, seed);
         let (fresh, _) = approach::train(&ctx.params, &body, &still, 0, seed);
-        let r = approach::reach(&ctl, &body, &still, 20, BUDGET, REACH, seed * 100);
-        let r0 = approach::reach(&fresh, &body, &still, 20, BUDGET, REACH, seed * 100);
-        let (f, path) = approach::follow(&ctl, &body, &moving, 500, 3000, seed + 7);
-        let (f0, path0) = approach::follow(&fresh, &body, &moving, 500, 3000, seed + 7);
-        (ctl, rewards, r, r0, f, f0, path, path0)
+        let t = approach::tests(&ctl, &body, &still, &moving, seed);
+        let t0 = approach::tests(&fresh, &body, &still, &moving, seed);
+        (
+            ctl, rewards, t.reach, t0.reach, t.follow, t0.follow, t.path, t0.path,
+        )
     });
     let reached: Vec<f64> = results.iter().map(|r| r.2.reached as f64).collect();
     let reached0: Vec<f64> = results.iter().map(|r| r.3.reached as f64).collect();
