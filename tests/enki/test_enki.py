@@ -18,16 +18,15 @@ import trials
 from conftest import ROOT, cargo_bin, free_port
 
 SEEDS = range(1, 21)  # Fig 13's 20 trials, seeds 1-20 (issue 18)
-# Fig 13's bars are a median of at most 10 contact steps per 500 and at least
-# 75% of the Braitenberg avoider's cells. With the default Params the e-puck
-# meets the first at the edge (medians of 7.5 to 11 over runs of 20 seeds) and
-# reaches 65-78% of the second (docs/findings.md, BENCHMARKS.md "One
-# default"): both at the edge. These tests hold what is met with margin for
-# Enki's run-to-run noise: it avoids (the untrained robot sticks at about
-# 500), and it wanders (turning in place covers 1-2 cells, under a tenth of
-# the avoider's).
-MAX_CONTACT_STEPS = 20
-MIN_COVERAGE = 0.5
+# Fig 13's bars (issue 18): a median of at most 10 contact steps per 500 and
+# at least 75% of the Braitenberg avoider's cells. With the default Params
+# (A learned from collisions, `a_adapt`) the e-puck's medians over runs of 20
+# seeds were 1-1.5 contact steps and 0.79-0.94 of the avoider's cells through
+# the FMU, 1 and 1.01 through zenoh (docs/findings.md): the bars are held as
+# they are. The untrained robot sticks at about 500; turning in place covers
+# 1-2 cells, under a tenth of the avoider's.
+MAX_CONTACT_STEPS = 10
+MIN_COVERAGE = 0.75
 OUT = ROOT / "target" / "enki"
 
 

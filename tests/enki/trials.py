@@ -55,10 +55,13 @@ def trained(args):
 
 
 def untrained(args):
-    """Contact steps of an untrained FMU controller with no get-free manoeuvre."""
+    """Contact steps of an untrained FMU controller with no get-free manoeuvre,
+    evaluated as the trained one is (learning off): with learning on it
+    would learn from its first collisions as it went."""
     door, where, seed = args
     b = brain(door, where, seed, train=False)
     try:
+        b.learning(False)
         return arena.run(start(seed), b, STEPS)[0]
     finally:
         b.close()

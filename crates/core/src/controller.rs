@@ -335,7 +335,12 @@ impl Controller {
         // Eq 1 per modality: proximity CSs compete among themselves, light CSs likewise.
         normalise(&frame.proximity, &self.affine[..np], &mut self.input[..np]);
         normalise(&frame.light, &self.affine[np..], &mut self.input[np..]);
-        eq::eq1_stm(&self.input[..np], p.a, &mut self.x[..np]);
+        let a_prox = if p.a_adapt > 0.0 && st.lead_count > 0 {
+            p.a_adapt * st.lead_level
+        } else {
+            p.a
+        };
+        eq::eq1_stm(&self.input[..np], a_prox, &mut self.x[..np]);
         if p.cs_threshold > 0.0 {
             eq::threshold_signal(&mut self.x[..np], p.cs_threshold);
         }
@@ -378,6 +383,21 @@ impl Controller {
 
         // The two UCSs: a collision (onset), a rise in light.
         let collision_ucs = frame.collision && !(p.ucs_onset_only && st.last_collision);
+        if p.a_adapt > 0.0 {
+            if collision_ucs && self.learning {
+                st.lead_count = st.lead_count.saturating_add(1);
+                let n = st.lead_count.min(LEAD_MEAN) as f64;
+                st.lead_level += (st.lead - st.lead_level) / n;
+            }
+            if !frame.collision {
+                // The inputs are clamped to 0..1 (no NaN): a plain compare.
+                let near = self.input[..np]
+                    .iter()
+                    .fold(0.0f64, |m, &v| if v > m { v } else { m });
+                let d = p.a_adapt_decay;
+                st.lead = d * st.lead + (1.0 - d) * near;
+            }
+        }
         let light = &self.input[np..];
         let reward = !light.is_empty()
             && st
@@ -524,6 +544,9 @@ impl Controller {
         })
     }
 }
+
+/// Collisions over which `a_adapt`'s level is a plain mean; a running mean after.
+const LEAD_MEAN: u64 = 100;
 
 /// I = clamp(offset + gain * reading, 0, 1) for one modality's CSs.
 #[inline]

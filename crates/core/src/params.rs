@@ -161,8 +161,9 @@ pub struct Params {
     pub desired_in_approach: bool,
     /// Gain of eq 9's conditioned component (sum_i x2_i zm_ij) against the
     /// excitatory Gaussian's height 1; 1 is eq 9 as printed. Default 15: the
-    /// sweep's best for the Khepera and the Pioneer (20 trials each); Enki's
-    /// e-puck, whose IR reads a twentieth of full scale 3 cm out, wants 20-30.
+    /// sweep's best for the Khepera and the Pioneer (20 trials each). With A
+    /// fixed at 1, Enki's e-puck, whose IR reads a twentieth of full scale
+    /// 3 cm out, wanted 20-30; `a_adapt` gives it its own A instead.
     /// Dimensionless.
     pub conditioned_gain: f64,
     /// At a collision (the frame's UCS) with fear winning, the least-inhibited
@@ -189,8 +190,30 @@ pub struct Params {
     /// gives the same pattern as a near one); A > 0 lets x grow with proximity.
     /// Inputs are normalised to 0..1 by each CS's full scale, so A is
     /// dimensionless. Prototype: 1000 for 0..1023 readings, about 1.0 here.
+    /// With `a_adapt` the proximity CSs use it only until the first collision.
     /// Dimensionless.
     pub a: f64,
+    /// A learned from collisions (eq 1 for the proximity CSs; light CSs keep
+    /// `a`): after the first collision UCS, A is this times the mean, over
+    /// collision UCSs, of a trace of the largest proximity input before
+    /// contact. 0: A stays `a`. A robot's sensors tell how near "about to
+    /// touch" is only by what they read just before it touches, and that
+    /// differs across robots (the trace at contact: Khepera IR 0.72, the
+    /// octagon Pioneer's sonars 0.55, the e-puck's IR 0.29), so one fixed A
+    /// suits one robot (best fixed A, Fig 13's coverage against the
+    /// Braitenberg avoider: Khepera 1, Pioneer 1-1.5, e-puck 0.25-0.5).
+    /// Default 1.7 (docs/findings.md): coverage 1.09, 0.83 and 0.94 on the
+    /// three simulated robots and 0.84 in Enki at 1 contact step per 500
+    /// (A fixed at 1: 1.05, 0.76, 0.75 and 0.74 at 10); 1.6 to 1.9 meet
+    /// every bar, 1.4 drops the Pioneer to 0.70.
+    /// Dimensionless.
+    pub a_adapt: f64,
+    /// Decay per step of `a_adapt`'s trace of the largest proximity input
+    /// (held while in contact, as `trace_freeze_on_collision` holds x1's).
+    /// 0.9: about the last 10 steps before contact; at 0.8 the trace is
+    /// nearly the reading at contact and tells the robots less apart.
+    /// Dimensionless (a factor per step).
+    pub a_adapt_decay: f64,
     /// T_y, the drive threshold (eq 2). Prototype: 0.02.
     /// Dimensionless.
     pub t_y: f64,
@@ -274,6 +297,8 @@ impl Default for Params {
             a_w: 0.5,
             w_m: 8.0,
             a: 1.0,
+            a_adapt: 1.7,
+            a_adapt_decay: 0.9,
             t_y: 0.02,
             cs_threshold: 0.0,
             l: 0.999,
@@ -296,7 +321,7 @@ impl Default for Params {
 }
 
 impl Params {
-    /// The paper's equations exactly as printed: eq 1 (A = 0, no trace), eq 7 on
+    /// The paper's equations exactly as printed: eq 1 (A = 0 fixed, no trace), eq 7 on
     /// every drive firing, credit to G, a UCS on every step in contact, N = 11.
     pub fn literal() -> Self {
         Self {
@@ -307,6 +332,7 @@ impl Params {
             escape: false,
             desired_in_approach: false,
             a: 0.0,
+            a_adapt: 0.0,
             stm_trace: 0.0,
             trace_role: TraceRole::All,
             trace_freeze_on_collision: false,
@@ -349,6 +375,18 @@ impl Params {
         check("a_w", self.a_w, self.a_w > 0.0, "must be > 0")?;
         check("w_m", self.w_m, self.w_m > 0.0, "must be > 0")?;
         check("a", self.a, self.a >= 0.0, "must be >= 0")?;
+        check(
+            "a_adapt",
+            self.a_adapt,
+            self.a_adapt >= 0.0,
+            "must be >= 0 (0: A fixed)",
+        )?;
+        check(
+            "a_adapt_decay",
+            self.a_adapt_decay,
+            (0.0..1.0).contains(&self.a_adapt_decay),
+            "must be in [0, 1)",
+        )?;
         check("t_y", self.t_y, true, "must be finite")?;
         check(
             "cs_threshold",

@@ -39,6 +39,15 @@ pub struct State {
     /// STM trace of x1 (equal to x1 when `stm_trace` = 0).
     #[cfg_attr(feature = "schemars", schemars(with = "VectorJson"))]
     pub trace: DVector<f64>,
+    /// Trace of the largest proximity input, held in contact (`a_adapt`).
+    #[serde(default)]
+    pub lead: f64,
+    /// Mean of `lead` at collision UCSs, and how many (`a_adapt`).
+    #[serde(default)]
+    pub lead_level: f64,
+    /// Collision UCSs in `lead_level`.
+    #[serde(default)]
+    pub lead_count: u64,
     /// Summed light input of the last step, for the reward UCS.
     pub last_brightness: Option<f64>,
     /// The last frame's collision flag, for collision onsets.
@@ -61,6 +70,9 @@ impl State {
             zm_fear: DMatrix::zeros(params.nodes, cs),
             zm_pleasure: DMatrix::zeros(params.nodes, cs),
             trace: DVector::zeros(cs),
+            lead: 0.0,
+            lead_level: 0.0,
+            lead_count: 0,
             last_brightness: None,
             last_collision: false,
             last_winner: None,
@@ -115,7 +127,8 @@ impl State {
             .chain(self.zm_fear.iter())
             .chain(self.zm_pleasure.iter())
             .chain(self.trace.iter())
-            .chain(self.last_brightness.iter());
+            .chain(self.last_brightness.iter())
+            .chain([&self.lead, &self.lead_level]);
         if all.into_iter().any(|v| !v.is_finite()) {
             return Err(Error::State("a weight or trace is not finite".into()));
         }

@@ -7,7 +7,8 @@
 //! bars over the first five, and at 60 training collisions the Fig 13
 //! numbers), `WANDER` (with `SUMMARY`: Fig 13 as a user runs it, the get-free
 //! manoeuvre on contact, against the Braitenberg avoider), `AT=K` (each
-//! trial's collision steps at K training collisions).
+//! trial's collision steps at K training collisions), `LEVEL` (the median
+//! learned `a_adapt` level over trials).
 use operant_sim::{Body, Scenario, fig12, learning_curve};
 fn main() {
     let robot = std::env::args().nth(1).unwrap_or_else(|| "khepera".into());
@@ -83,6 +84,16 @@ fn main() {
         .filter(|t| fig12::every_side_cs_selective(t.controller.state(), &h))
         .count();
     println!("selectivity {} all-side {all}/{}", sel.join(" "), tr.len());
+    if std::env::var("LEVEL").is_ok() {
+        let mut l: Vec<f64> = tr.iter().map(|t| t.controller.state().lead_level).collect();
+        l.sort_by(f64::total_cmp);
+        println!(
+            "lead_level median {:.3} range {:.3}-{:.3}",
+            l[l.len() / 2],
+            l[0],
+            l[l.len() - 1]
+        );
+    }
     if let Ok(k) = std::env::var("AT") {
         // AT=K: each trial's collision steps per 500 at K training collisions.
         let k: usize = k.parse().expect("AT=training collisions");

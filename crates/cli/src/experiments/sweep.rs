@@ -29,7 +29,8 @@ pub struct Variant {
     pub explore: bool,
 }
 
-/// The variants: the default, a one-at-a-time sweep of A, T_y and M, and each option ablated.
+/// The variants: the default, a one-at-a-time sweep of A (fixed, and learned
+/// from collisions), T_y and M, and each option ablated.
 pub fn variants(base: &Params) -> Vec<Variant> {
     let v = |name: &str, f: &dyn Fn(&mut Params)| {
         let mut p = base.clone();
@@ -46,8 +47,16 @@ pub fn variants(base: &Params) -> Vec<Variant> {
     };
     let mut out = vec![v("default", &|_| {})];
     for a in [0.0, 0.25, 0.5, 2.0, 4.0] {
-        out.push(v(&format!("a={a}"), &|p| p.a = a));
+        out.push(v(&format!("a={a}, a_adapt=0 (A fixed)"), &|p| {
+            p.a = a;
+            p.a_adapt = 0.0
+        }));
     }
+    out.push(v("a_adapt=0 (A fixed at a = 1)", &|p| p.a_adapt = 0.0));
+    for k in [1.4, 2.0] {
+        out.push(v(&format!("a_adapt={k}"), &|p| p.a_adapt = k));
+    }
+    out.push(v("a_adapt_decay=0.8", &|p| p.a_adapt_decay = 0.8));
     for r in out.iter_mut() {
         r.approach = true;
     }
