@@ -686,11 +686,6 @@ pub fn serve(o: &Options, mut config: Config) -> Result<Running, String> {
                         a.remove(id);
                     }
                 }
-                if let Some(own) = &own {
-                    let declared = |r: &str, b| put_snapshot(&links, r, b);
-                    crate::share::put(&s, &k, own, released, declared);
-                    crate::share::put(&s, &k, own, shared, declared);
-                }
                 if !pending.is_empty() {
                     let (done, r) = save_snapshots(&pending, Duration::from_secs(1));
                     if let Err(e) = r {
@@ -709,6 +704,13 @@ pub fn serve(o: &Options, mut config: Config) -> Result<Running, String> {
                         (Some(r), Ok(bytes)) => drop(r.status.put(bytes).wait()),
                         _ => put(&s, &k.key(&st.robot, "status"), &st),
                     }
+                }
+                // Shared states after the stops and statuses: a put that
+                // waits on a congested link holds back only the bulk.
+                if let Some(own) = &own {
+                    let declared = |r: &str, b| put_snapshot(&links, r, b);
+                    crate::share::put(&s, &k, own, released, declared);
+                    crate::share::put(&s, &k, own, shared, declared);
                 }
                 if save_due {
                     last_save = now;
