@@ -387,7 +387,7 @@ impl Controller {
             if collision_ucs && self.learning {
                 st.lead_count = st.lead_count.saturating_add(1);
                 let n = st.lead_count.min(LEAD_MEAN) as f64;
-                st.lead_level += (st.lead - st.lead_level) / n;
+                st.lead_level = (st.lead_level + (st.lead - st.lead_level) / n).min(1.0);
             }
             if !frame.collision {
                 // The inputs are clamped to 0..1 (no NaN): a plain compare.
@@ -395,7 +395,8 @@ impl Controller {
                     .iter()
                     .fold(0.0f64, |m, &v| if v > m { v } else { m });
                 let d = p.a_adapt_decay;
-                st.lead = d * st.lead + (1.0 - d) * near;
+                // At most 1 whatever the rounding: a state's check holds it there.
+                st.lead = (d * st.lead + (1.0 - d) * near).min(1.0);
             }
         }
         let light = &self.input[np..];

@@ -132,6 +132,15 @@ impl State {
         if all.into_iter().any(|v| !v.is_finite()) {
             return Err(Error::State("a weight or trace is not finite".into()));
         }
+        // Traces of inputs in [0, 1] stay there; outside, eq 1's A would be
+        // negative (`a_adapt`).
+        for (name, v) in [("lead", self.lead), ("lead_level", self.lead_level)] {
+            if !(0.0..=1.0).contains(&v) {
+                return Err(Error::State(format!(
+                    "{name} {v} is outside 0..1 (a trace of eq 1's inputs)"
+                )));
+            }
+        }
         Ok(())
     }
 }

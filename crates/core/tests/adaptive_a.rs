@@ -145,3 +145,16 @@ fn a_adapt_is_checked() {
         assert!(p.validate().is_err(), "{a_adapt} {decay}");
     }
 }
+
+#[test]
+fn a_state_whose_lead_is_outside_0_to_1_is_refused() {
+    let mut c = controller(1.7);
+    step(&mut c, 500.0, false);
+    for (field, bad) in [("lead", -0.5), ("lead_level", 3.0)] {
+        let mut v = serde_json::to_value(c.snapshot()).unwrap();
+        v["state"][field] = serde_json::json!(bad);
+        let snap: Snapshot = serde_json::from_value(v).unwrap();
+        let e = Controller::from_snapshot(snap).unwrap_err().to_string();
+        assert!(e.contains(field), "{e}");
+    }
+}
