@@ -203,9 +203,10 @@ pub struct Params {
     /// suits one robot (best fixed A, Fig 13's coverage against the
     /// Braitenberg avoider: Khepera 1, Pioneer 1-1.5, e-puck 0.25-0.5).
     /// Default 1.7 (docs/findings.md): coverage 1.09, 0.83 and 0.94 on the
-    /// three simulated robots and 0.84 in Enki at 1 contact step per 500
-    /// (A fixed at 1: 1.05, 0.76, 0.75 and 0.74 at 10); 1.6 to 1.9 meet
-    /// every bar, 1.4 drops the Pioneer to 0.70.
+    /// three simulated robots (Khepera, Pioneer, e-puck) and 0.79-0.94 in
+    /// Enki at 1-1.5 contact steps per 500 (A fixed at 1: 1.05, 0.76, 0.75
+    /// and 0.74-0.77 at 10); 1.6 to 1.9 meet the simulated robots' bars,
+    /// 1.4 drops the Pioneer to 0.70.
     /// Dimensionless.
     pub a_adapt: f64,
     /// Decay per step of `a_adapt`'s trace of the largest proximity input
