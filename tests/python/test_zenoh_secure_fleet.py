@@ -1,10 +1,13 @@
 """The secured fleet of crates/zenoh_bridge/config/secure/ (issue 20): two
-`operant-zenoh store` routers with router.json5 (mutual TLS, access control
-by certificate common name), two members with member.json5, and robots and
+routers with router.json5 (mutual TLS, access control by certificate common
+name), running zenohd's storage manager (`store --storage-manager`, its
+replication allowed between them), two members with member.json5, and robots and
 an operator from eclipse-zenoh's Python binding, with certificates made at
 test time by the shipped make-certs.sh. Each robot is answered by its
 owner; a robot can neither put a learned state nor pose as a member; a
-member killed has its robots answered by the other."""
+member killed has its robots answered by the other; a router started afresh
+fills in the learned states from the other (replication through the access
+control) and holds them alone."""
 
 import json
 import signal
@@ -37,10 +40,14 @@ def secured_fleet(tmp_path):
         procs[name] = subprocess.Popen([exe, *args], cwd=tmp_path, stderr=log, stdout=log)
 
     router = str(SECURE / "router.json5")
-    spawn("router_a", ["--config", router, "--listen", f"tls/127.0.0.1:{pa}", "store"])
+    spawn("router_a", ["--config", router, "--listen", f"tls/127.0.0.1:{pa}", "store", "--storage-manager"])
     time.sleep(0.5)
-    spawn("router_b", ["--config", router, "--listen", f"tls/127.0.0.1:{pb}",
-                       "--connect", f"tls/localhost:{pa}", "store"])
+
+    def spawn_router_b(port):
+        spawn("router_b", ["--config", router, "--listen", f"tls/127.0.0.1:{port}",
+                           "--connect", f"tls/localhost:{pa}", "store", "--storage-manager"])
+
+    spawn_router_b(pb)
     member = (SECURE / "member.json5").read_text()
     for sid in ["s1", "s2"]:
         cfg = tmp_path / f"member-{sid}.json5"
@@ -68,7 +75,7 @@ def secured_fleet(tmp_path):
             time.sleep(0.2)
     time.sleep(1.0)
     try:
-        yield procs, open_session
+        yield procs, open_session, spawn_router_b
     finally:
         stop_all(procs)
 
@@ -92,11 +99,13 @@ def serve_until(s, robot, sub, seq, within=10.0):
 
 
 def snapshots(op, robot):
-    return [json.loads(r.ok.payload.to_bytes()) for r in op.get(f"operant/{robot}/snapshot", timeout=2.0) if r.ok]
+    """Every storage's copy (unconsolidated): the members' and the routers'."""
+    replies = op.get(f"operant/{robot}/snapshot", consolidation=zenoh.ConsolidationMode.NONE, timeout=2.0)
+    return [json.loads(r.ok.payload.to_bytes()) for r in replies if r.ok]
 
 
 def test_a_secured_fleet_serves_robots_and_refuses_forged_state_and_members(secured_fleet):
-    procs, open_session = secured_fleet
+    procs, open_session, spawn_router_b = secured_fleet
     r1, r2, op = open_session("r1"), open_session("r2"), open_session("operator")
     subs = {r: s.declare_subscriber(f"operant/{r}/cmd") for r, s in (("r1", r1), ("r2", r2))}
     status = op.declare_subscriber("operant/*/status")
@@ -114,7 +123,9 @@ def test_a_secured_fleet_serves_robots_and_refuses_forged_state_and_members(secu
     assert named == {r: owner(r, {"s1", "s2"}) for r in ("r1", "r2")}, named
     time.sleep(1.0)
     shared = snapshots(op, "r1")
-    assert shared and all(c["service"] == owner("r1", {"s1", "s2"}) for c in shared), shared
+    # Two members' storages and the two routers' storage managers.
+    assert len(shared) == 4, shared
+    assert all(c["service"] == owner("r1", {"s1", "s2"}) for c in shared), shared
 
     # r1 forges its own learned state (more frames than any, released): the
     # routers drop the put, so no storage holds it.
@@ -139,5 +150,26 @@ def test_a_secured_fleet_serves_robots_and_refuses_forged_state_and_members(secu
     killed = time.time()
     seq["r1"] = serve_until(r1, "r1", subs["r1"], seq["r1"] + 1, within=2.0)
     print(f"secured fleet: r1 answered by the other member {time.time() - killed:.2f} s after kill -9 of {victim}")
-    for s in (r1, r2, op):
+    for s in (r1, r2):
         s.close()
+    time.sleep(1.0)
+    held = max(c["frames"] for c in snapshots(op, "r1"))
+
+    # The routers' replication passes their access control ("routers
+    # replicate"): with both members gone, router B killed and started
+    # afresh fills in r1's state from A, and holds it alone once A is killed.
+    for name in ("s1", "s2", "router_b"):
+        if procs[name].poll() is None:
+            procs[name].send_signal(signal.SIGKILL)
+            procs[name].wait()
+    pc = free_port()
+    spawn_router_b(pc)
+    time.sleep(5.0)
+    procs["router_a"].send_signal(signal.SIGKILL)
+    procs["router_a"].wait()
+    op.close()
+    op = open_session("operator", pc)
+    time.sleep(0.5)
+    alone = snapshots(op, "r1")
+    assert [c["frames"] for c in alone] == [held], (held, alone)
+    op.close()

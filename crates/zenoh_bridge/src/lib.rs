@@ -15,6 +15,7 @@ pub mod robot;
 pub mod schemas;
 pub mod service;
 pub mod share;
+pub mod storage_manager;
 pub mod store;
 
 // The wire, shared with the robot links (operant-zenoh-wire).

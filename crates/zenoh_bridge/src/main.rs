@@ -69,7 +69,13 @@ enum Command {
     },
     /// Hold the fleet's shared states (<prefix>/*/snapshot) and answer gets
     /// for them: a zenoh router with a storage (run two for two copies).
-    Store,
+    Store {
+        /// Hold them in zenohd's storage manager instead (built in): the
+        /// config file's plugins/storage_manager section, or a memory volume
+        /// of <prefix>/*/snapshot replicated with the other routers'.
+        #[arg(long)]
+        storage_manager: bool,
+    },
     /// Write the messages' JSON Schema files (the repo keeps them in schemas/).
     Schemas {
         /// Directory.
@@ -174,19 +180,30 @@ fn run(cli: Cli) -> Result<(), String> {
             eprintln!("operant-zenoh: stopped, {n} state(s) saved");
             Ok(())
         }
-        Command::Store => {
+        Command::Store { storage_manager } => {
             let quit = Arc::new(AtomicBool::new(false));
             let q = quit.clone();
             ctrlc::set_handler(move || q.store(true, Ordering::Relaxed))
                 .map_err(|e| e.to_string())?;
+            let wait = || {
+                while !quit.load(Ordering::Relaxed) {
+                    std::thread::sleep(std::time::Duration::from_millis(50));
+                }
+            };
+            if storage_manager {
+                let running = operant_zenoh::storage_manager::serve(&o)?;
+                eprintln!("operant-zenoh: a router with zenoh's storage manager (Ctrl-C to stop)");
+                wait();
+                drop(running);
+                eprintln!("operant-zenoh: store stopped");
+                return Ok(());
+            }
             let running = operant_zenoh::share::serve_store(&o)?;
             eprintln!(
                 "operant-zenoh: a router holding {}/*/snapshot (Ctrl-C to stop)",
                 o.prefix
             );
-            while !quit.load(Ordering::Relaxed) {
-                std::thread::sleep(std::time::Duration::from_millis(50));
-            }
+            wait();
             let n = running.storage.store.lock().map(|g| g.len()).unwrap_or(0);
             drop(running);
             eprintln!("operant-zenoh: store stopped, it held {n} robots' states");
