@@ -88,6 +88,18 @@ def operant_cli():
     return run
 
 
+def zenoh_spawner(procs, tmp_path, cwd=None):
+    """`spawn(name, args)`: start `operant-zenoh ARGS` as `procs[name]`,
+    its output in `tmp_path/NAME.log` (for the fleet tests; stop_all ends them)."""
+    exe = str(cargo_bin("operant-zenoh"))
+
+    def spawn(name, args):
+        log = open(tmp_path / f"{name}.log", "w")
+        procs[name] = subprocess.Popen([exe, *args], cwd=cwd, stderr=log, stdout=log)
+
+    return spawn
+
+
 def stop_all(procs):
     """SIGTERM every process still running (each saves or lets go of what
     it holds), then wait for each, killing one that takes over 15 s."""

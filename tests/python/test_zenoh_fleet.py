@@ -8,13 +8,12 @@ robot's status names. Then kill -9 of a service, and of a router."""
 
 import json
 import signal
-import subprocess
 import time
 
 import jsonschema
 import pytest
 
-from conftest import ROOT, cargo_bin, free_port, stop_all
+from conftest import ROOT, free_port, stop_all, zenoh_spawner
 from fleet_common import (
     LEASE_MS,
     SAVE_EVERY,
@@ -36,14 +35,10 @@ def client_config(tmp_path, name, ports, mode="client"):
 
 @pytest.fixture
 def fleet(tmp_path):
-    exe = str(cargo_bin("operant-zenoh"))
     pa, pb = free_port(), free_port()
     procs = {}
 
-    def spawn(name, args):
-        log = open(tmp_path / f"{name}.log", "w")
-        procs[name] = subprocess.Popen([exe, *args], stderr=log, stdout=log)
-
+    spawn = zenoh_spawner(procs, tmp_path)
     ra = client_config(tmp_path, "store_a", [], mode="router")
     rb = client_config(tmp_path, "store_b", [pa], mode="router")
     spawn("store_a", ["--config", str(ra), "--listen", f"tcp/127.0.0.1:{pa}", "store"])

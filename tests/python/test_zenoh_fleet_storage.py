@@ -9,12 +9,11 @@ Python's zenoh checks the storages' replies itself."""
 
 import json
 import signal
-import subprocess
 import time
 
 import zenoh
 
-from conftest import cargo_bin, free_port, stop_all
+from conftest import free_port, stop_all, zenoh_spawner
 from fleet_common import HZ, SAVE_EVERY, Robots, wait_for, zenoh_config
 
 ROBOTS = [f"bot{i}" for i in range(12)]
@@ -48,14 +47,10 @@ def client(port, within=10.0):
 
 
 def test_zenohs_storage_manager_replicates_the_states_so_a_router_alone_restores_the_fleet(tmp_path):
-    exe = str(cargo_bin("operant-zenoh"))
     pa, pb = free_port(), free_port()
     procs = {}
 
-    def spawn(name, args):
-        log = open(tmp_path / f"{name}.log", "w")
-        procs[name] = subprocess.Popen([exe, *args], stderr=log, stdout=log)
-
+    spawn = zenoh_spawner(procs, tmp_path)
     def member(sid, ports):
         cfg = zenoh_config(tmp_path / f"{sid}.json5", [f"tcp/127.0.0.1:{p}" for p in ports])
         spawn(sid, ["--config", str(cfg), "serve", "--fleet", sid, "--save-every", str(SAVE_EVERY)])

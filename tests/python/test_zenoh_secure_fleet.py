@@ -17,7 +17,7 @@ import time
 import pytest
 import zenoh
 
-from conftest import ROOT, cargo_bin, free_port, stop_all
+from conftest import ROOT, free_port, stop_all, zenoh_spawner
 from fleet_common import owner
 
 SECURE = ROOT / "crates" / "zenoh_bridge" / "config" / "secure"
@@ -25,7 +25,6 @@ SECURE = ROOT / "crates" / "zenoh_bridge" / "config" / "secure"
 
 @pytest.fixture
 def secured_fleet(tmp_path):
-    exe = str(cargo_bin("operant-zenoh"))
     subprocess.run(
         [str(SECURE / "make-certs.sh"), "certs", "r1", "r2", "operator", "s1", "s2"],
         cwd=tmp_path,
@@ -35,10 +34,7 @@ def secured_fleet(tmp_path):
     pa, pb = free_port(), free_port()
     procs = {}
 
-    def spawn(name, args):
-        log = open(tmp_path / f"{name}.log", "w")
-        procs[name] = subprocess.Popen([exe, *args], cwd=tmp_path, stderr=log, stdout=log)
-
+    spawn = zenoh_spawner(procs, tmp_path, cwd=tmp_path)
     router = str(SECURE / "router.json5")
     spawn("router_a", ["--config", router, "--listen", f"tls/127.0.0.1:{pa}", "store", "--storage-manager"])
     time.sleep(0.5)
