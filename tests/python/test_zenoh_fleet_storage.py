@@ -5,18 +5,36 @@ version, a memory volume with the plugin's replication). The second router
 starts only after every member is dead, so it can hold the robots' states
 only by aligning with the first; then the first is killed too, and a new
 member restores every robot from the second alone, learning intact.
-Python's zenoh checks the storages' replies itself."""
+Python's zenoh checks the storages' replies itself.
+
+With OPERANT_ZENOHD=DIR/zenohd (crates/zenoh_bridge/config/build-zenohd.sh
+DIR: zenohd 1.10.2 and its storage manager plugin from crates.io) the same
+test also runs on two zenohd routers holding the same storage; the test
+command does not build zenohd (about 5 minutes more on CI's two cores)."""
 
 import json
+import os
+import pathlib
 import signal
+import subprocess
 import time
 
+import pytest
 import zenoh
 
 from conftest import free_port, stop_all, zenoh_spawner
 from fleet_common import HZ, SAVE_EVERY, Robots, wait_for, zenoh_config
 
 ROBOTS = [f"bot{i}" for i in range(12)]
+ZENOHD = os.environ.get("OPERANT_ZENOHD")
+
+# The storage `store --storage-manager` holds by default
+# (storage_manager::default_storages), as a zenohd configuration states it.
+STORAGE = {
+    "key_expr": "operant/*/snapshot",
+    "volume": {"id": "memory"},
+    "replication": {"interval": 1.0, "sub_intervals": 5, "hot": 6, "warm": 30, "propagation_delay": 250},
+}
 
 
 def snapshots(session):
@@ -46,18 +64,41 @@ def client(port, within=10.0):
             time.sleep(0.1)
 
 
-def test_zenohs_storage_manager_replicates_the_states_so_a_router_alone_restores_the_fleet(tmp_path):
+@pytest.mark.parametrize(
+    "router",
+    [
+        "operant-zenoh",
+        pytest.param(
+            "zenohd", marks=pytest.mark.skipif(not ZENOHD, reason="OPERANT_ZENOHD (a zenohd binary) is not set")
+        ),
+    ],
+)
+def test_zenohs_storage_manager_replicates_the_states_so_a_router_alone_restores_the_fleet(tmp_path, router):
     pa, pb = free_port(), free_port()
     procs = {}
 
     spawn = zenoh_spawner(procs, tmp_path)
+
+    def storage_router(name, port, connect):
+        cfg = zenoh_config(tmp_path / f"{name}.json5", connect, mode="router")
+        if router == "operant-zenoh":
+            spawn(name, ["--config", str(cfg), "--listen", f"tcp/127.0.0.1:{port}", "store", "--storage-manager"])
+            return
+        c = json.loads(cfg.read_text())
+        c["listen"] = {"endpoints": [f"tcp/127.0.0.1:{port}"]}
+        c["timestamping"] = {"enabled": {"router": True}}
+        c["plugins_loading"] = {"enabled": True, "search_dirs": [str(pathlib.Path(ZENOHD).resolve().parent)]}
+        c["plugins"] = {"storage_manager": {"__required__": True, "storages": {"operant_snapshots": STORAGE}}}
+        cfg.write_text(json.dumps(c))
+        log = open(tmp_path / f"{name}.log", "w")
+        procs[name] = subprocess.Popen([ZENOHD, "-c", str(cfg)], stderr=log, stdout=log)
+
     def member(sid, ports):
         cfg = zenoh_config(tmp_path / f"{sid}.json5", [f"tcp/127.0.0.1:{p}" for p in ports])
         spawn(sid, ["--config", str(cfg), "serve", "--fleet", sid, "--save-every", str(SAVE_EVERY)])
 
     try:
-        ra = zenoh_config(tmp_path / "a.json5", [], mode="router")
-        spawn("store_a", ["--config", str(ra), "--listen", f"tcp/127.0.0.1:{pa}", "store", "--storage-manager"])
+        storage_router("store_a", pa, [])
         time.sleep(0.5)
         member("s1", [pa])
         member("s2", [pa])
@@ -90,8 +131,7 @@ def test_zenohs_storage_manager_replicates_the_states_so_a_router_alone_restores
 
         # Router B starts now, empty: it holds the states once its storage
         # has aligned with A's (both answer then), and keeps them when A dies.
-        rb = zenoh_config(tmp_path / "b.json5", [f"tcp/127.0.0.1:{pa}"], mode="router")
-        spawn("store_b", ["--config", str(rb), "--listen", f"tcp/127.0.0.1:{pb}", "store", "--storage-manager"])
+        storage_router("store_b", pb, [f"tcp/127.0.0.1:{pa}"])
         watch_b = client(pb)
         try:
             t = time.monotonic()
@@ -125,7 +165,7 @@ def test_zenohs_storage_manager_replicates_the_states_so_a_router_alone_restores
             restored = status["frames"] - heard_since
             assert restored >= held[r] - 6, (r, status["frames"], heard_since, held[r])
         print(
-            f"storage manager: {len(ROBOTS)} robots' states replicated to a router started late "
+            f"storage manager ({router}): {len(ROBOTS)} robots' states replicated to a router started late "
             f"in {aligned:.1f} s; restored from it alone after every member and router A died"
         )
     finally:

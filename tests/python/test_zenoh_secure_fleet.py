@@ -7,9 +7,11 @@ test time by the shipped make-certs.sh. Each robot is answered by its
 owner; a robot can neither put a learned state nor pose as a member; a
 member killed has its robots answered by the other; a router started afresh
 fills in the learned states from the other (replication through the access
-control) and holds them alone."""
+control) and holds them alone. With OPERANT_ZENOHD set, all of it runs on
+zenohd routers as well, reading the same router.json5."""
 
 import json
+import os
 import signal
 import subprocess
 import time
@@ -21,10 +23,20 @@ from conftest import ROOT, free_port, stop_all, zenoh_spawner
 from fleet_common import owner
 
 SECURE = ROOT / "crates" / "zenoh_bridge" / "config" / "secure"
+# A zenohd with its storage manager plugin (config/build-zenohd.sh): when
+# set, the test runs on it as well, with the same router.json5.
+ZENOHD = os.environ.get("OPERANT_ZENOHD")
 
 
-@pytest.fixture
-def secured_fleet(tmp_path):
+@pytest.fixture(
+    params=[
+        "operant-zenoh",
+        pytest.param(
+            "zenohd", marks=pytest.mark.skipif(not ZENOHD, reason="OPERANT_ZENOHD (a zenohd binary) is not set")
+        ),
+    ]
+)
+def secured_fleet(tmp_path, request):
     subprocess.run(
         [str(SECURE / "make-certs.sh"), "certs", "r1", "r2", "operator", "s1", "s2"],
         cwd=tmp_path,
@@ -36,12 +48,23 @@ def secured_fleet(tmp_path):
 
     spawn = zenoh_spawner(procs, tmp_path, cwd=tmp_path)
     router = str(SECURE / "router.json5")
-    spawn("router_a", ["--config", router, "--listen", f"tls/127.0.0.1:{pa}", "store", "--storage-manager"])
+
+    def spawn_router(name, port, connect=()):
+        """The same router.json5 in `store --storage-manager` or in zenohd."""
+        if request.param == "zenohd":
+            log = open(tmp_path / f"{name}.log", "w")
+            args = ["-c", router, "-l", f"tls/127.0.0.1:{port}", *(a for c in connect for a in ("-e", c))]
+            procs[name] = subprocess.Popen([ZENOHD, *args], cwd=tmp_path, stderr=log, stdout=log)
+        else:
+            args = ["--config", router, "--listen", f"tls/127.0.0.1:{port}"]
+            args += [a for c in connect for a in ("--connect", c)]
+            spawn(name, [*args, "store", "--storage-manager"])
+
+    spawn_router("router_a", pa)
     time.sleep(0.5)
 
     def spawn_router_b(port):
-        spawn("router_b", ["--config", router, "--listen", f"tls/127.0.0.1:{port}",
-                           "--connect", f"tls/localhost:{pa}", "store", "--storage-manager"])
+        spawn_router("router_b", port, [f"tls/localhost:{pa}"])
 
     spawn_router_b(pb)
     member = (SECURE / "member.json5").read_text()

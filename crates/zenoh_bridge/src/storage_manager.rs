@@ -38,8 +38,9 @@ pub struct ManagedRouter {
 
 /// Open a router with `o`'s endpoints and configuration, start the storage
 /// manager on it (`default_storages` unless the file configures it), and
-/// start routing. A configuration the plugin refuses is an error here, not
-/// a panic.
+/// start routing. A configuration the plugin refuses, or a configured
+/// storage it did not start (an unknown volume, say: zenohd only logs
+/// that), is an error here, not a panic.
 pub fn serve(o: &operant_zenoh_wire::Options) -> Result<ManagedRouter, String> {
     let mut c = operant_zenoh_wire::zenoh_config(o)?;
     c.insert_json5("mode", "\"router\"")
@@ -55,6 +56,7 @@ pub fn serve(o: &operant_zenoh_wire::Options) -> Result<ManagedRouter, String> {
         c.insert_json5(&format!("plugins/{PLUGIN}"), &default_storages(&o.prefix))
             .map_err(|e| format!("the storage manager's configuration: {e}"))?;
     }
+    let storages = configured_storages(&c)?;
     // No dynamic plugin loading (zenohd's `plugins_loading`): the one
     // plugin is started below, where its errors are ours to report.
     let builder = RuntimeBuilder::new(c).plugins_manager(PluginsManager::static_plugins_only());
@@ -64,6 +66,13 @@ pub fn serve(o: &operant_zenoh_wire::Options) -> Result<ManagedRouter, String> {
     let dynamic: DynamicRuntime = runtime.clone().into();
     let plugin = StoragesPlugin::start(PLUGIN, &dynamic)
         .map_err(|e| format!("zenoh's storage manager: {e}"))?;
+    let missing = not_started(&plugin, &dynamic, &storages)?;
+    if !missing.is_empty() {
+        return Err(format!(
+            "zenoh's storage manager did not start storage(s) {} (its log above says why)",
+            missing.join(", ")
+        ));
+    }
     let session = zenoh::session::init(dynamic)
         .wait()
         .map_err(|e| format!("zenoh: {e}"))?;
@@ -74,4 +83,48 @@ pub fn serve(o: &operant_zenoh_wire::Options) -> Result<ManagedRouter, String> {
         _plugin: plugin,
         _session: session,
     })
+}
+
+/// The storages' names in the configuration's `plugins/storage_manager`.
+fn configured_storages(c: &zenoh::Config) -> Result<Vec<String>, String> {
+    let json = c
+        .get_json(&format!("plugins/{PLUGIN}/storages"))
+        .unwrap_or_else(|_| "null".into());
+    match serde_json::from_str::<serde_json::Value>(&json) {
+        Ok(serde_json::Value::Object(m)) => Ok(m.keys().cloned().collect()),
+        Ok(serde_json::Value::Null) => Ok(Vec::new()),
+        Ok(_) => Err(format!(
+            "plugins/{PLUGIN}/storages must be an object of storages"
+        )),
+        Err(e) => Err(format!("plugins/{PLUGIN}/storages: {e}")),
+    }
+}
+
+/// Those of `storages` that the running plugin does not list in its admin
+/// space (`.../status/plugins/storage_manager/storages/<name>`).
+fn not_started(
+    plugin: &RunningPlugin,
+    runtime: &DynamicRuntime,
+    storages: &[String],
+) -> Result<Vec<String>, String> {
+    let status = format!(
+        "@/{}/{}/status/plugins/{PLUGIN}",
+        runtime.zid(),
+        runtime.whatami().to_str()
+    );
+    let query = zenoh::key_expr::KeyExpr::try_from(format!("{status}/storages/*"))
+        .map_err(|e| e.to_string())?;
+    let listed = plugin
+        .adminspace_getter(&query, &status)
+        .map_err(|e| format!("zenoh's storage manager: {e}"))?;
+    let prefix = format!("{status}/storages/");
+    Ok(storages
+        .iter()
+        .filter(|s| {
+            !listed
+                .iter()
+                .any(|r| r.key.strip_prefix(&prefix) == Some(s.as_str()))
+        })
+        .cloned()
+        .collect())
 }
