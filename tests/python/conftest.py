@@ -7,6 +7,7 @@ import pathlib
 import signal
 import socket
 import subprocess
+import time
 
 import pytest
 
@@ -86,6 +87,19 @@ def operant_cli():
         return json.loads(out.stdout)
 
     return run
+
+
+def wait_listening(port, within=10.0):
+    """Until something accepts TCP connections on loopback `port` (a router
+    just started: its clients give up at once when it is not there yet)."""
+    deadline = time.monotonic() + within
+    while True:
+        try:
+            socket.create_connection(("127.0.0.1", port), timeout=0.5).close()
+            return
+        except OSError:
+            assert time.monotonic() < deadline, f"nothing listening on {port} within {within} s"
+            time.sleep(0.05)
 
 
 def zenoh_spawner(procs, tmp_path, cwd=None):

@@ -13,7 +13,7 @@ import time
 import jsonschema
 import pytest
 
-from conftest import ROOT, free_port, stop_all, zenoh_spawner
+from conftest import ROOT, free_port, stop_all, wait_listening, zenoh_spawner
 from fleet_common import (
     LEASE_MS,
     SAVE_EVERY,
@@ -42,9 +42,9 @@ def fleet(tmp_path):
     ra = client_config(tmp_path, "store_a", [], mode="router")
     rb = client_config(tmp_path, "store_b", [pa], mode="router")
     spawn("store_a", ["--config", str(ra), "--listen", f"tcp/127.0.0.1:{pa}", "store"])
-    time.sleep(0.3)
+    wait_listening(pa)
     spawn("store_b", ["--config", str(rb), "--listen", f"tcp/127.0.0.1:{pb}", "store"])
-    time.sleep(0.3)
+    wait_listening(pb)
     for i, sid in enumerate(["s1", "s2", "s3"]):
         ports = [pa, pb] if i % 2 == 0 else [pb, pa]
         cfg = client_config(tmp_path, sid, ports)

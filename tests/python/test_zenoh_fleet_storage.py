@@ -10,7 +10,7 @@ Python's zenoh checks the storages' replies itself.
 With OPERANT_ZENOHD=DIR/zenohd (crates/zenoh_bridge/config/build-zenohd.sh
 DIR: zenohd 1.10.2 and its storage manager plugin from crates.io) the same
 test also runs on two zenohd routers holding the same storage; the test
-command does not build zenohd (about 5 minutes more on CI's two cores)."""
+command does not build zenohd (5 to 12 minutes more on two cores)."""
 
 import json
 import os
@@ -22,7 +22,7 @@ import time
 import pytest
 import zenoh
 
-from conftest import free_port, stop_all, zenoh_spawner
+from conftest import free_port, stop_all, wait_listening, zenoh_spawner
 from fleet_common import HZ, SAVE_EVERY, Robots, wait_for, zenoh_config
 
 ROBOTS = [f"bot{i}" for i in range(12)]
@@ -99,7 +99,7 @@ def test_zenohs_storage_manager_replicates_the_states_so_a_router_alone_restores
 
     try:
         storage_router("store_a", pa, [])
-        time.sleep(0.5)
+        wait_listening(pa)
         member("s1", [pa])
         member("s2", [pa])
         time.sleep(1.0)

@@ -19,7 +19,7 @@ import time
 import pytest
 import zenoh
 
-from conftest import ROOT, free_port, stop_all, zenoh_spawner
+from conftest import ROOT, free_port, stop_all, wait_listening, zenoh_spawner
 from fleet_common import owner
 
 SECURE = ROOT / "crates" / "zenoh_bridge" / "config" / "secure"
@@ -61,12 +61,13 @@ def secured_fleet(tmp_path, request):
             spawn(name, [*args, "store", "--storage-manager"])
 
     spawn_router("router_a", pa)
-    time.sleep(0.5)
+    wait_listening(pa)
 
     def spawn_router_b(port):
         spawn_router("router_b", port, [f"tls/localhost:{pa}"])
 
     spawn_router_b(pb)
+    wait_listening(pb)
     member = (SECURE / "member.json5").read_text()
     for sid in ["s1", "s2"]:
         cfg = tmp_path / f"member-{sid}.json5"

@@ -4,7 +4,7 @@
 # plugin built with other zenoh features ("Plugin compatibility mismatch"),
 # and a plugin built on its own lacks zenohd's `runtime_plugins`.
 #
-#   build-zenohd.sh DIR        (about 5 minutes on two cores)
+#   build-zenohd.sh DIR        (5 to 12 minutes on two cores)
 #
 # Writes DIR/zenohd and DIR/libzenoh_plugin_storage_manager.so side by side
 # (zenohd looks for plugins beside itself). Then, for example:

@@ -66,19 +66,23 @@ pub fn serve(o: &operant_zenoh_wire::Options) -> Result<ManagedRouter, String> {
     let dynamic: DynamicRuntime = runtime.clone().into();
     let plugin = StoragesPlugin::start(PLUGIN, &dynamic)
         .map_err(|e| format!("zenoh's storage manager: {e}"))?;
-    let missing = not_started(&plugin, &dynamic, &storages)?;
-    if !missing.is_empty() {
-        return Err(format!(
-            "zenoh's storage manager did not start storage(s) {} (its log above says why)",
-            missing.join(", ")
-        ));
-    }
-    let session = zenoh::session::init(dynamic)
+    let session = zenoh::session::init(dynamic.clone())
         .wait()
         .map_err(|e| format!("zenoh: {e}"))?;
     ZRuntime::Application
         .block_in_place(runtime.start())
         .map_err(|e| format!("zenoh: {e}"))?;
+    // After start: a storage's status takes about 0.5 s to come, and the
+    // router should listen meanwhile. On an error it is closed again.
+    let missing = not_started(&plugin, &dynamic, &storages)?;
+    if !missing.is_empty() {
+        drop(session);
+        let _ = runtime.close().wait();
+        return Err(format!(
+            "zenoh's storage manager did not start storage(s) {} (its log above says why)",
+            missing.join(", ")
+        ));
+    }
     Ok(ManagedRouter {
         _plugin: plugin,
         _session: session,

@@ -86,13 +86,20 @@ fn a_storage_on_an_unknown_volume_is_an_error_naming_it() {
             lost: {key_expr: "operant/*/other", volume: {id: "no_such_volume"}}}}}}"#,
     )
     .unwrap();
+    let endpoint = free_endpoint();
     let err = serve(&Options {
         config_file: Some(file),
-        listen: vec![free_endpoint()],
+        listen: vec![endpoint.clone()],
         ..Options::default()
     })
     .err()
     .expect("a router without its storage");
     assert!(err.contains("lost") && !err.contains("kept"), "{err}");
+    // And no router is left listening.
+    let addr = endpoint.trim_start_matches("tcp/");
+    assert!(
+        std::net::TcpListener::bind(addr).is_ok(),
+        "{addr} still taken"
+    );
     let _ = std::fs::remove_dir_all(dir);
 }
