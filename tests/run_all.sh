@@ -47,6 +47,16 @@ cargo test --workspace --quiet
 
 # Python tests against independent peers (fmpy, eclipse-zenoh, pymavlink,
 # python-can, cantools): a venv under the repo with the pinned packages.
+# zenohd itself from crates.io (issue 20), opt-in with OPERANT_BUILD_ZENOHD=1:
+# its build takes 5 to 12 minutes more on two cores. The storage tests then
+# run on zenohd routers as well as on `store --storage-manager`.
+if [ "${OPERANT_BUILD_ZENOHD:-0}" = 1 ] && [ -z "${OPERANT_ZENOHD:-}" ]; then
+  log "zenohd and its storage manager plugin (target/zenohd)"
+  [ -x target/zenohd/zenohd ] ||
+    CARGO_TARGET_DIR="$PWD/target/zenohd-build" bash crates/zenoh_bridge/config/build-zenohd.sh target/zenohd
+  export OPERANT_ZENOHD="$PWD/target/zenohd/zenohd"
+fi
+
 if ls tests/python/test_*.py >/dev/null 2>&1; then
   log "python venv (.venv) with tests/requirements.txt"
   [ -x .venv/bin/python ] || python3 -m venv .venv
