@@ -16,7 +16,7 @@
 //! machine itself stops a runnable thread for more than 5 ms.
 
 use operant_zenoh::messages::{Cmd, Sense};
-use operant_zenoh::net::{serve_loopback, zenoh_config};
+use operant_zenoh::net::{free_loopback_endpoint, serve_loopback, zenoh_config};
 use std::collections::HashMap;
 use std::sync::{Arc, Mutex};
 use std::time::{Duration, Instant};
@@ -48,14 +48,6 @@ fn stall_probe(seconds: f64) -> (usize, f64, f64) {
     (n, total, max)
 }
 
-fn free_endpoint() -> String {
-    let port = std::net::TcpListener::bind("127.0.0.1:0")
-        .and_then(|l| l.local_addr())
-        .unwrap()
-        .port();
-    format!("tcp/127.0.0.1:{port}")
-}
-
 /// The baseline service: a plain zenoh peer that answers every frame on the
 /// robot's `cmd` key (a publisher declared per robot, Block and express, as
 /// the service's) with a command carrying the frame's `seq`; it listens on
@@ -71,7 +63,10 @@ fn echo_loopback(
     struct Seq {
         seq: u64,
     }
-    let endpoint = hub.map_or_else(free_endpoint, |h| h.connect[0].clone());
+    let endpoint = hub.map_or_else(
+        || free_loopback_endpoint().unwrap(),
+        |h| h.connect[0].clone(),
+    );
     let server = match hub {
         Some(h) => h.clone(),
         None => operant_zenoh::net::Options {
@@ -165,7 +160,7 @@ fn main() {
             },
         ),
         Err(_) if services > 0 => {
-            let at = free_endpoint();
+            let at = free_loopback_endpoint().unwrap();
             hub = Some(
                 operant_zenoh::share::serve_store(&operant_zenoh::net::Options {
                     listen: vec![at.clone()],

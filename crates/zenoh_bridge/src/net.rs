@@ -304,15 +304,21 @@ fn put_as(session: &zenoh::Session, key: &str, value: &impl serde::Serialize, f:
     }
 }
 
-/// Serve on a free loopback TCP port with no periodic saves (tests,
-/// benchmarks, demos); returns the running service and the options a client
-/// connects with.
-pub fn serve_loopback(config: Config) -> Result<(Running, Options), String> {
+/// A zenoh endpoint on a loopback TCP port free now (tests, benchmarks,
+/// demos: another process may take it before it is listened on).
+pub fn free_loopback_endpoint() -> Result<String, String> {
     let port = std::net::TcpListener::bind("127.0.0.1:0")
         .and_then(|l| l.local_addr())
         .map_err(|e| e.to_string())?
         .port();
-    let endpoint = format!("tcp/127.0.0.1:{port}");
+    Ok(format!("tcp/127.0.0.1:{port}"))
+}
+
+/// Serve on a free loopback TCP port with no periodic saves (tests,
+/// benchmarks, demos); returns the running service and the options a client
+/// connects with.
+pub fn serve_loopback(config: Config) -> Result<(Running, Options), String> {
+    let endpoint = free_loopback_endpoint()?;
     let server = Options {
         listen: vec![endpoint.clone()],
         ..Options::default()

@@ -9,7 +9,7 @@
 
 use zenoh::Wait;
 use zenoh::internal::plugins::{PluginsManager, RunningPlugin};
-use zenoh::internal::runtime::{DynamicRuntime, RuntimeBuilder, ZRuntime};
+use zenoh::internal::runtime::{DynamicRuntime, Runtime, RuntimeBuilder, ZRuntime};
 use zenoh_plugin_storage_manager::StoragesPlugin;
 use zenoh_plugin_trait::Plugin;
 
@@ -34,6 +34,14 @@ pub fn default_storages(prefix: &str) -> String {
 pub struct ManagedRouter {
     _plugin: RunningPlugin,
     _session: zenoh::Session,
+    runtime: Runtime,
+}
+
+impl Drop for ManagedRouter {
+    fn drop(&mut self) {
+        // A session made from a runtime leaves the runtime open.
+        let _ = self.runtime.close().wait();
+    }
 }
 
 /// Open a router with `o`'s endpoints and configuration, start the storage
@@ -72,21 +80,21 @@ pub fn serve(o: &operant_zenoh_wire::Options) -> Result<ManagedRouter, String> {
     ZRuntime::Application
         .block_in_place(runtime.start())
         .map_err(|e| format!("zenoh: {e}"))?;
+    let router = ManagedRouter {
+        _plugin: plugin,
+        _session: session,
+        runtime,
+    };
     // After start: a storage's status takes about 0.5 s to come, and the
     // router should listen meanwhile. On an error it is closed again.
-    let missing = not_started(&plugin, &dynamic, &storages)?;
+    let missing = not_started(&router._plugin, &dynamic, &storages)?;
     if !missing.is_empty() {
-        drop(session);
-        let _ = runtime.close().wait();
         return Err(format!(
             "zenoh's storage manager did not start storage(s) {} (its log above says why)",
             missing.join(", ")
         ));
     }
-    Ok(ManagedRouter {
-        _plugin: plugin,
-        _session: session,
-    })
+    Ok(router)
 }
 
 /// The storages' names in the configuration's `plugins/storage_manager`.

@@ -6,7 +6,7 @@
 //! states no older than the save interval; and no frame is ever answered
 //! twice (each command carries its frame's `seq`).
 
-use operant_zenoh::net::{Options, Running, serve};
+use operant_zenoh::net::{Options, Running, free_loopback_endpoint, serve};
 use operant_zenoh::service::Config;
 use std::collections::HashMap;
 use std::sync::atomic::{AtomicBool, Ordering};
@@ -17,15 +17,6 @@ use zenoh::Wait;
 const ROBOTS: usize = 24;
 const HZ: f64 = 20.0;
 const SAVE_EVERY: f64 = 0.5;
-
-fn free_endpoint() -> String {
-    let port = std::net::TcpListener::bind("127.0.0.1:0")
-        .unwrap()
-        .local_addr()
-        .unwrap()
-        .port();
-    format!("tcp/127.0.0.1:{port}")
-}
 
 fn member(router: &str, id: &str) -> Running {
     let o = Options {
@@ -199,7 +190,7 @@ fn settle(
 
 #[test]
 fn a_fleet_shares_its_robots_hands_them_over_and_survives_a_killed_member() {
-    let router_at = free_endpoint();
+    let router_at = free_loopback_endpoint().unwrap();
     let router = operant_zenoh::share::serve_store(&Options {
         listen: vec![router_at.clone()],
         ..Options::default()

@@ -3,29 +3,22 @@
 //! gets for it; a configured storage the plugin cannot start is an error,
 //! not a router quietly running without it.
 
+use operant_zenoh::net::free_loopback_endpoint;
 use operant_zenoh::storage_manager::serve;
 use operant_zenoh_wire::{Options, zenoh_config};
 use std::time::{Duration, Instant};
 use zenoh::Wait;
 
-fn free_endpoint() -> String {
-    let port = std::net::TcpListener::bind("127.0.0.1:0")
-        .and_then(|l| l.local_addr())
-        .unwrap()
-        .port();
-    format!("tcp/127.0.0.1:{port}")
-}
-
 #[test]
 fn the_default_storage_holds_a_put_snapshot_and_answers_a_get() {
-    let endpoint = free_endpoint();
-    let _router = serve(&Options {
+    let endpoint = free_loopback_endpoint().unwrap();
+    let router = serve(&Options {
         listen: vec![endpoint.clone()],
         ..Options::default()
     })
     .unwrap();
     let mut c = zenoh_config(&Options {
-        connect: vec![endpoint],
+        connect: vec![endpoint.clone()],
         ..Options::default()
     })
     .unwrap();
@@ -72,6 +65,13 @@ fn the_default_storage_holds_a_put_snapshot_and_answers_a_get() {
         .wait()
         .unwrap();
     assert!(other.recv().is_err(), "a cmd was stored");
+    // Dropped, the router stops listening.
+    drop(router);
+    let addr = endpoint.trim_start_matches("tcp/");
+    assert!(
+        std::net::TcpListener::bind(addr).is_ok(),
+        "{addr} still taken"
+    );
 }
 
 #[test]
@@ -86,7 +86,7 @@ fn a_storage_on_an_unknown_volume_is_an_error_naming_it() {
             lost: {key_expr: "operant/*/other", volume: {id: "no_such_volume"}}}}}}"#,
     )
     .unwrap();
-    let endpoint = free_endpoint();
+    let endpoint = free_loopback_endpoint().unwrap();
     let err = serve(&Options {
         config_file: Some(file),
         listen: vec![endpoint.clone()],
