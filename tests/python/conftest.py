@@ -50,6 +50,13 @@ def cargo_bin(package):
     return exe
 
 
+def cargo_example(name):
+    """The debug build of example `name`, as `cargo test --workspace` builds
+    every example."""
+    _test_build()
+    return pathlib.Path(os.environ.get("CARGO_TARGET_DIR", ROOT / "target")) / "debug" / "examples" / name
+
+
 def zenoh_router(port):
     """A zenoh router (as zenohd or rmw_zenohd runs one) of eclipse-zenoh's
     Python binding, listening on loopback `port`; close it when done."""

@@ -2,10 +2,10 @@
 `serve --fleet` services and a robot generator (300 robots at 20 Hz,
 eclipse-zenoh's Python binding), each in its own network namespace on one
 switch. Every zenoh link runs through a relay of the test's own in the
-router's host (`relay.py`: 5 ms each way and 1% of chunks held back as a
-TCP retransmission would), since this kernel has no netem. Then kill -9 of
-a service, kill -9 of a router, and a service's cable pulled at the switch
-and put back."""
+router's host (the example `relay` of operant-zenoh: 5 ms each way and 1%
+of chunks held back as a TCP retransmission would), since this kernel has
+no netem. Then kill -9 of a service, kill -9 of a router, and a service's
+cable pulled at the switch and put back."""
 
 import json
 import os
@@ -16,16 +16,17 @@ import time
 
 import pytest
 
-from conftest import ROOT, cargo_bin, stop_all
+from conftest import ROOT, cargo_bin, cargo_example, stop_all
 from fleet_common import assert_nothing_lost, assert_restored, kill_member, owner, wait_for, zenoh_config
 from netns import Net, unavailable
 
 HERE = ROOT / "tests" / "python"
-# Issue 20 asks for 300. Here 300 passed 5 runs of 5 on a machine running
-# nothing else with zenoh's crates at opt-level 2 (Cargo.toml keeps 1), and
-# failed beside other load (docs/zenoh.md, "Across hosts"); the test command
-# runs 120, which passed beside three busy loops. OPERANT_NETNS_ROBOTS=300
-# runs the issue's number.
+# Issue 20 asks for 300. Here 300 passed 5 runs of 5 (an earlier session) and
+# 1 of 2 (session 18) on a machine running nothing else with zenoh's crates at
+# opt-level 2 (Cargo.toml keeps 1, where 1 run of 4 passed), and failed
+# beside other load (docs/zenoh.md, "Across hosts"); the test command runs
+# 120, which passed beside three busy loops. OPERANT_NETNS_ROBOTS=300 runs
+# the issue's number.
 N = int(os.environ.get("OPERANT_NETNS_ROBOTS", 120))
 ROBOTS = [f"bot{i}" for i in range(N)]
 PORT = 7447
@@ -92,6 +93,7 @@ def hosts(tmp_path):
     if WHY_NOT:
         pytest.skip(WHY_NOT)
     exe = str(cargo_bin("operant-zenoh"))
+    relay = str(cargo_example("relay"))
     net = Net(HOSTS)
     procs, relays = {}, {}
     gen = None
@@ -113,8 +115,7 @@ def hosts(tmp_path):
                 r,
                 f"relay_{r}",
                 [
-                    sys.executable,
-                    str(HERE / "relay.py"),
+                    relay,
                     f"{net.addr[r]}:{PORT}",
                     f"127.0.0.1:{PORT}",
                     "--delay-ms",
