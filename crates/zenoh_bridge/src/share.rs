@@ -101,10 +101,13 @@ fn decode(bytes: &[u8]) -> Option<SharedState> {
 }
 
 /// Put `states` for the storages (each into `own` first, so this member's
-/// storage holds its own puts whatever zenoh's local delivery does), on the
-/// robot's declared `snapshot` publisher where `declared` has one (a put on
-/// an undeclared key is matched against every resource, by this session
-/// and by every router on the way), else on its key.
+/// storage holds its own puts whatever zenoh's local delivery does). A
+/// periodic save goes on the robot's declared `snapshot` publisher where
+/// `declared` has one (a put on an undeclared key is matched against every
+/// resource, by this session and by every router on the way), which drops
+/// it on a congested link; a released state (a hand-off) goes on its key
+/// and waits for the link (congestion control Block): see
+/// [`declare_snapshot`].
 pub fn put(
     s: &zenoh::Session,
     keys: &Keys,
@@ -117,10 +120,16 @@ pub fn put(
             continue;
         };
         let robot = state.robot.clone();
+        let released = state.released;
         if let Ok(mut g) = own.lock() {
             g.insert(state);
         }
-        if let Some(bytes) = declared(&robot, bytes) {
+        let bytes = if released {
+            Some(bytes)
+        } else {
+            declared(&robot, bytes)
+        };
+        if let Some(bytes) = bytes {
             let _ = s
                 .put(keys.key(&robot, "snapshot"), bytes)
                 .encoding(Encoding::APPLICATION_JSON)
@@ -130,7 +139,13 @@ pub fn put(
     }
 }
 
-/// A robot's declared `snapshot` publisher, as [`put`] wants it.
+/// A robot's declared `snapshot` publisher, as [`put`] wants it: for the
+/// periodic saves, with congestion control Drop. A save the next one
+/// repeats is not worth blocking for: a router forwarding a Block sample to
+/// a member whose link is stalled (a pulled cable, until the lease ends)
+/// waits, and holds back everything else the sender sends through it. At
+/// 300 robots across namespaces that stalled the member left answering
+/// them all for longer than the test's 15 s.
 pub fn declare_snapshot(
     s: &zenoh::Session,
     keys: &Keys,
@@ -138,7 +153,7 @@ pub fn declare_snapshot(
 ) -> zenoh::Result<zenoh::pubsub::Publisher<'static>> {
     s.declare_publisher(keys.key(robot, "snapshot"))
         .encoding(Encoding::APPLICATION_JSON)
-        .congestion_control(CongestionControl::Block)
+        .congestion_control(CongestionControl::Drop)
         .wait()
 }
 
