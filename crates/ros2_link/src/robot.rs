@@ -529,7 +529,10 @@ mod tests {
         c.lockstep = false;
         let mut robot = Ros2Robot::new(&mut q, c).unwrap();
         let e = robot.read(&mut Reading::default()).unwrap_err().to_string();
-        assert!(e.contains("sensor loss: no /odom"), "{e}");
+        // The scan, heard once, may fall silent in the same check (a busy
+        // machine): the loss names /odom either way.
+        assert!(e.contains("sensor loss: no "), "{e}");
+        assert!(e.contains("/odom for 0.1 s"), "{e}");
     }
 
     #[test]
