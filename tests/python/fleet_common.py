@@ -1,16 +1,12 @@
 """What the fleet tests (issue 20) share: who owns a robot, computed here
 independently of the Rust code (rendezvous hashing, FNV-1a + SplitMix64),
 zenoh configs for routers and members, and the robots: frames at 20 Hz,
-every command heard by (robot, seq), each robot's latest status.
-
-Run as a script it is the robot generator of the network-namespace test:
-`python fleet_common.py ENDPOINT... --robots N` in its own namespace,
-answering calls of `Robots`' methods, one JSON line each on stdin, with
-one JSON line on stdout."""
+every command heard by (robot, seq), each robot's latest status. (The
+network-namespace test's generator is operant-zenoh's example `robots`,
+with the same calls as `Robots`.)"""
 
 import json
 import signal
-import sys
 import threading
 import time
 
@@ -54,9 +50,10 @@ def zenoh_config(path, endpoints, mode="client", listen=None, lease_ms=LEASE_MS)
 
 
 def is_stop(cmd):
-    """The service's watchdog stop (`Cmd::stop`: a default command with the
-    last frame's seq) when a robot's frames stop for its timeout. An answer
-    to a frame carries the hunger signal, 1 with the hunger cycle off."""
+    """A zero command, as the service's watchdog stop is (`Cmd::stop`: a
+    default command with the last frame's seq) when a robot's frames stop
+    for its timeout. A new controller's first answers can be zero too: a
+    stop is one whose seq was answered already."""
     return cmd.get("hunger") == 0 and cmd.get("wheel_left") == 0 and cmd.get("wheel_right") == 0
 
 
@@ -81,7 +78,7 @@ def assert_restored(statuses, victims, heard_at_kill, save_every):
     for r in victims:
         status, heard_then = statuses[r]
         restored = status["frames"] - (heard_then - heard_at_kill[r])
-        assert restored >= heard_at_kill[r] - save_every * HZ - 6, (r, restored, heard_at_kill[r])
+        assert restored >= heard_at_kill[r] - save_every * HZ - 6, (r, status.get("service"), restored, heard_at_kill[r])
 
 
 def assert_nothing_lost(statuses, robots, save_every):
@@ -89,7 +86,12 @@ def assert_nothing_lost(statuses, robots, save_every):
     intervals of the commands it heard."""
     for r in robots:
         status, heard_then = statuses[r]
-        assert status["frames"] >= heard_then - 2 * save_every * HZ - 6, (r, status["frames"], heard_then)
+        assert status["frames"] >= heard_then - 2 * save_every * HZ - 6, (
+            r,
+            status.get("service"),
+            status["frames"],
+            heard_then,
+        )
 
 
 def wait_for(what, cond, within, report=None):
@@ -119,10 +121,12 @@ class Robots:
         self.status = {}
         self.late = 0
         self.stops = 0
-        self.subs = [
-            self.s.declare_subscriber("operant/*/cmd", self.on_cmd),
-            self.s.declare_subscriber("operant/*/status", self.on_status),
-        ]
+        # Each robot subscribes to its own `cmd`, as a robot's link does
+        # (`operant_zenoh_wire::client`): its router then holds the key, and
+        # routes the commands from a member behind another router from a
+        # cached route instead of matching them against every resource.
+        self.subs = [self.s.declare_subscriber(f"operant/{r}/cmd", self.on_cmd) for r in self.robots]
+        self.subs.append(self.s.declare_subscriber("operant/*/status", self.on_status))
         self.stop = False
         self.thread = threading.Thread(target=self.run, daemon=True)
         self.thread.start()
@@ -132,8 +136,9 @@ class Robots:
         cmd = json.loads(sample.payload.to_bytes())
         seq = cmd["seq"]
         with self.lock:
-            if is_stop(cmd):
-                # The watchdog's stop repeats the last frame's seq: not an answer.
+            if is_stop(cmd) and (robot, seq) in self.answers:
+                # The watchdog's stop repeats the last frame's seq: not an
+                # answer (a new controller's first answers can be zero too).
                 self.stops += 1
                 return
             self.answers[(robot, seq)] = self.answers.get((robot, seq), 0) + 1
@@ -146,8 +151,8 @@ class Robots:
             self.status[st["robot"]] = (st, self.count.get(st["robot"], 0))
 
     def run(self):
-        # Declared key expressions, as a fleet's robots would declare theirs:
-        # a router then routes each frame from a cached route instead of
+        # Declared publishers, as a fleet's robots would declare theirs: the
+        # router then routes each frame from a cached route instead of
         # matching its key against every resource.
         pubs = {r: self.s.declare_publisher(self.s.declare_keyexpr(f"operant/{r}/sense")) for r in self.robots}
         t0, seq = time.monotonic(), 0
@@ -233,26 +238,3 @@ class Robots:
         self.stop = True
         self.thread.join()
         self.s.close()
-
-
-def serve(argv):
-    """The generator: `ENDPOINT... --robots N`; one JSON call per stdin line
-    (`{"call": name, "args": [...]}`), one JSON result per stdout line."""
-    n = int(argv[argv.index("--robots") + 1])
-    endpoints = [a for a in argv if "/" in a]
-    robots = Robots(endpoints, [f"bot{i}" for i in range(n)])
-    print(json.dumps({"ready": True}), flush=True)
-    for line in sys.stdin:
-        req = json.loads(line)
-        if req["call"] == "close":
-            break
-        try:
-            out = {"ok": getattr(robots, req["call"])(*req.get("args", []))}
-        except Exception as e:  # the test sees the error, the generator goes on
-            out = {"error": repr(e)}
-        print(json.dumps(out), flush=True)
-    robots.close()
-
-
-if __name__ == "__main__":
-    serve(sys.argv[1:])

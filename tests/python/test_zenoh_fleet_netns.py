@@ -1,7 +1,7 @@
 """A fleet across hosts (issue 20): two `operant-zenoh store` routers, three
-`serve --fleet` services and a robot generator (300 robots at 20 Hz,
-eclipse-zenoh's Python binding), each in its own network namespace on one
-switch. Every zenoh link runs through a relay of the test's own in the
+`serve --fleet` services and a robot generator (300 robots at 20 Hz, the
+example `robots` of operant-zenoh), each in its own network namespace on
+one switch. Every zenoh link runs through a relay of the test's own in the
 router's host (the example `relay` of operant-zenoh: 5 ms each way and 1%
 of chunks held back as a TCP retransmission would), since this kernel has
 no netem. Then kill -9 of a service, kill -9 of a router, and a service's
@@ -11,16 +11,14 @@ import json
 import os
 import signal
 import subprocess
-import sys
 import time
 
 import pytest
 
-from conftest import ROOT, cargo_bin, cargo_example, stop_all
+from conftest import cargo_bin, cargo_example, stop_all
 from fleet_common import assert_nothing_lost, assert_restored, kill_member, owner, wait_for, zenoh_config
 from netns import Net, unavailable
 
-HERE = ROOT / "tests" / "python"
 # Issue 20 asks for 300. With zenoh's crates at opt-level 2 in test builds
 # (Cargo.toml) and periodic saves dropped rather than blocking on a
 # congested link (`share::declare_snapshot`), 300 passed 3 runs of 3 here on
@@ -45,23 +43,32 @@ WHY_NOT = unavailable()
 
 
 class Generator:
-    """The robot generator in its own namespace (`fleet_common.py` run as a
-    script), called one JSON line at a time."""
+    """The robot generator in its own namespace (operant-zenoh's example
+    `robots`, in Rust: the Python one, `fleet_common.Robots`, took 55-70% of
+    a core at 300 robots), called one JSON line at a time, with the calls of
+    `fleet_common.Robots`. Who owns a robot is computed here (`owner`) and
+    sent along."""
 
     def __init__(self, proc):
         self.proc = proc
         ready = proc.stdout.readline()
         assert json.loads(ready or "{}").get("ready"), f"generator did not start: {ready!r}"
 
-    def __getattr__(self, name):
-        def call(*args):
-            self.proc.stdin.write(json.dumps({"call": name, "args": list(args)}) + "\n")
-            self.proc.stdin.flush()
-            out = json.loads(self.proc.stdout.readline())
-            assert "error" not in out, out["error"]
-            return out["ok"]
+    def _call(self, name, *args):
+        self.proc.stdin.write(json.dumps({"call": name, "args": list(args)}) + "\n")
+        self.proc.stdin.flush()
+        out = json.loads(self.proc.stdout.readline())
+        assert "error" not in out, out["error"]
+        return out["ok"]
 
-        return call
+    def __getattr__(self, name):
+        return lambda *args: self._call(name, *args)
+
+    def statuses_name_owners(self, live, since, fresh):
+        return self._call("statuses_name", {r: owner(r, live) for r in ROBOTS}, since, fresh)
+
+    def owner_report(self, live, since, fresh):
+        return self._call("owner_report", {r: owner(r, live) for r in ROBOTS}, since, fresh)
 
     def close(self):
         if self.proc.poll() is None:
@@ -138,7 +145,7 @@ def hosts(tmp_path):
         gp = spawn(
             "g",
             "generator",
-            [sys.executable, str(HERE / "fleet_common.py"), at["r1"], at["r2"], "--robots", str(N)],
+            [str(cargo_example("robots")), at["r1"], at["r2"], "--robots", str(N)],
             stdin=subprocess.PIPE,
             stdout=subprocess.PIPE,
             text=True,

@@ -38,12 +38,12 @@ fn put(session: &zenoh::Session, key: &str, value: &impl serde::Serialize) {
 }
 
 /// What the service declares for a robot once it exists: its liveliness
-/// token, its `sense` key expression and publishers on `cmd` and `status`.
-/// Declared key expressions give the robot's keys resources in this session's
-/// routing tables, whose routes zenoh caches; without them each sample's key
-/// is matched against every resource, a cost that grows with the fleet.
+/// token and publishers on `sense` (a [`key_holder`]), `cmd` and
+/// `status`. Declared keys give the robot's keys resources in the routing
+/// tables, whose routes zenoh caches; without them each sample's key is
+/// matched against every resource, a cost that grows with the fleet.
 struct RobotKeys {
-    _sense: KeyExpr<'static>,
+    _sense: zenoh::pubsub::Publisher<'static>,
     cmd: zenoh::pubsub::Publisher<'static>,
     status: zenoh::pubsub::Publisher<'static>,
     /// In a fleet: the robot's shared state goes out on it.
@@ -55,7 +55,7 @@ impl RobotKeys {
         let cmd = s.declare_keyexpr(k.key(robot, "cmd")).wait()?;
         let status = s.declare_keyexpr(k.key(robot, "status")).wait()?;
         Ok(Self {
-            _sense: s.declare_keyexpr(k.key(robot, "sense")).wait()?,
+            _sense: key_holder(s, k, robot, "sense")?,
             cmd: s
                 .declare_publisher(cmd)
                 .congestion_control(CongestionControl::Block)
@@ -88,6 +88,27 @@ fn put_snapshot(links: &Links, robot: &str, bytes: Vec<u8>) -> Option<Vec<u8>> {
     }
 }
 
+/// A publisher on `robot`'s `leaf` that never puts: it gives the key a
+/// resource in the router this session is connected to, not only in the
+/// session (a declared key expression stays in the session; a publisher's
+/// interest reaches the router). Samples from another router, whose key
+/// arrives as a string, then find a cached route there instead of being
+/// matched against every resource, three times a sample (zenoh 1.10's
+/// `Resource::get_matches`, the routers' main cost in a fleet across hosts).
+fn key_holder(
+    s: &zenoh::Session,
+    k: &Keys,
+    robot: &str,
+    leaf: &str,
+) -> zenoh::Result<zenoh::pubsub::Publisher<'static>> {
+    let ke = s.declare_keyexpr(k.key(robot, leaf)).wait()?;
+    s.declare_publisher(ke).wait()
+}
+
+/// The keys of another member's robot that reach this member's router from
+/// other routers: its frames, and its status and shared state.
+const FOREIGN_LEAVES: [&str; 3] = ["sense", "status", "snapshot"];
+
 /// A frame for the maker thread: a new robot's, or one behind it.
 struct Queued {
     robot: String,
@@ -100,15 +121,15 @@ struct Queued {
 type Links = Mutex<HashMap<String, Arc<RobotKeys>>>;
 
 /// Robots another fleet member answers, as this one hears their frames:
-/// seen once, or their `sense` key declared here on their second frame, so
-/// that zenoh caches the route of each of their frames instead of matching
-/// it against every resource (with two members, that matching outran the
-/// frames of 1,000 robots). At most [`FOREIGN_MAX`] of each, so a flood of
-/// ids cannot grow it without bound.
+/// seen once, or [`key_holder`]s on their [`FOREIGN_LEAVES`] declared here on
+/// their second frame, so that zenoh caches the routes of their samples
+/// instead of matching each against every resource (with two members, that
+/// matching outran the frames of 1,000 robots). At most [`FOREIGN_MAX`] of
+/// each, so a flood of ids cannot grow it without bound.
 #[derive(Default)]
 struct Foreign {
     seen: std::collections::HashSet<String>,
-    declared: HashMap<String, KeyExpr<'static>>,
+    declared: HashMap<String, Vec<zenoh::pubsub::Publisher<'static>>>,
 }
 
 /// The bound on [`Foreign`]'s sets.
@@ -124,9 +145,12 @@ impl Foreign {
         }
         if self.seen.remove(robot) {
             if self.declared.len() < FOREIGN_MAX
-                && let Ok(ke) = s.declare_keyexpr(k.key(robot, "sense")).wait()
+                && let Ok(p) = FOREIGN_LEAVES
+                    .iter()
+                    .map(|leaf| key_holder(s, k, robot, leaf))
+                    .collect::<zenoh::Result<Vec<_>>>()
             {
-                self.declared.insert(robot.to_string(), ke);
+                self.declared.insert(robot.to_string(), p);
             }
         } else if self.seen.len() < FOREIGN_MAX {
             self.seen.insert(robot.to_string());
