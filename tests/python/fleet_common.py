@@ -6,6 +6,7 @@ network-namespace test's generator is operant-zenoh's example `robots`,
 with the same calls as `Robots`.)"""
 
 import json
+import math
 import signal
 import threading
 import time
@@ -118,6 +119,8 @@ class Robots:
         self.answers = {}
         self.count = {r: 0 for r in self.robots}
         self.last = {}
+        self.top = {}
+        self.t0 = None
         self.status = {}
         self.late = 0
         self.stops = 0
@@ -144,6 +147,7 @@ class Robots:
             self.answers[(robot, seq)] = self.answers.get((robot, seq), 0) + 1
             self.count[robot] += 1
             self.last[robot] = time.monotonic()
+            self.top[robot] = max(self.top.get(robot, 0), seq)
 
     def on_status(self, sample):
         st = json.loads(sample.payload.to_bytes())
@@ -156,6 +160,7 @@ class Robots:
         # matching its key against every resource.
         pubs = {r: self.s.declare_publisher(self.s.declare_keyexpr(f"operant/{r}/sense")) for r in self.robots}
         t0, seq = time.monotonic(), 0
+        self.t0 = t0
         while not self.stop:
             seq += 1
             for i, r in enumerate(self.robots):
@@ -177,8 +182,15 @@ class Robots:
             return [[r, s, n] for (r, s), n in self.answers.items() if n > 1]
 
     def answered_since(self, t, robots):
+        """Each of `robots` had a frame sent after `t` answered (frame k
+        goes out no earlier than t0 + (k - 1) / HZ): not merely an answer
+        that came after `t`, as a killed member's do, late through the
+        routers."""
+        if self.t0 is None:
+            return False
+        first = max(0, math.floor((t - self.t0) * HZ)) + 2
         with self.lock:
-            return all(self.last.get(r, 0) > t for r in robots)
+            return all(self.top.get(r, 0) >= first for r in robots)
 
     def counts(self):
         with self.lock:

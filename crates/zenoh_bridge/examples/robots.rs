@@ -44,6 +44,8 @@ struct Heard {
     count: Vec<u64>,
     /// Per robot: when its last answer came.
     last: Vec<f64>,
+    /// Per robot: the highest seq answered.
+    last_seq: Vec<u64>,
     /// Per robot: its latest status, and its answers heard when it came.
     status: Vec<Option<(Value, u64)>>,
     /// Watchdog stops heard.
@@ -74,6 +76,8 @@ fn frame(seq: u64, i: usize) -> Vec<u8> {
 }
 
 struct Generator {
+    /// When frame 1 went out (CLOCK_MONOTONIC s).
+    t0: f64,
     names: Vec<String>,
     index: HashMap<String, usize>,
     heard: Arc<Mutex<Heard>>,
@@ -167,9 +171,13 @@ impl Generator {
         let arg = |k: usize| a.get(k).ok_or(format!("{name}: argument {k}"));
         Ok(match name {
             "answered_since" => {
+                // A frame sent after t answered, not an answer that came
+                // after t (a killed member's, late through the routers).
+                // Frame k goes out no earlier than t0 + (k - 1) / HZ.
                 let (t, ids) = (num(0)?, self.ids(arg(1)?)?);
+                let first = ((t - self.t0) * HZ).floor().max(0.0) as u64 + 2;
                 let h = self.heard.lock().unwrap_or_else(|e| e.into_inner());
-                json!(ids.iter().all(|&i| h.last[i] > t))
+                json!(ids.iter().all(|&i| h.last_seq[i] >= first))
             }
             "counts" => {
                 let h = self.heard.lock().unwrap_or_else(|e| e.into_inner());
@@ -228,6 +236,7 @@ fn run() -> Result<(), String> {
     let heard = Arc::new(Mutex::new(Heard {
         count: vec![0; n],
         last: vec![0.0; n],
+        last_seq: vec![0; n],
         status: vec![None; n],
         ..Heard::default()
     }));
@@ -255,6 +264,7 @@ fn run() -> Result<(), String> {
                 *h.answers.entry((i, seq)).or_default() += 1;
                 h.count[i] += 1;
                 h.last[i] = now;
+                h.last_seq[i] = h.last_seq[i].max(seq);
             })
             .wait()
             .map_err(|e| format!("subscribing to {r}'s cmd: {e}"))?;
@@ -289,10 +299,10 @@ fn run() -> Result<(), String> {
     );
     let late = Arc::new(AtomicU64::new(0));
     let stop = Arc::new(AtomicBool::new(false));
+    let t0 = monotonic();
     let sender = {
         let (late, stop) = (late.clone(), stop.clone());
         std::thread::spawn(move || {
-            let t0 = monotonic();
             let mut seq = 0u64;
             while !stop.load(Ordering::Relaxed) {
                 seq += 1;
@@ -312,6 +322,7 @@ fn run() -> Result<(), String> {
         })
     };
     let g = Generator {
+        t0,
         names,
         index,
         heard,

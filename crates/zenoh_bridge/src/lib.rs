@@ -9,6 +9,7 @@
 //! `config/secure/` (beside this crate's `src/`) is a mutual-TLS +
 //! access-control deployment; the `tls` feature (default) builds zenoh's TLS.
 
+pub mod departures;
 pub mod fleet;
 pub mod net;
 pub mod robot;

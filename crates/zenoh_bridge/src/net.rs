@@ -250,7 +250,10 @@ fn declared_keys(
 /// (from its state file, or in a fleet from `shared`, the newest shared
 /// state fetched) outside the lock; only taking it in and the frame's step
 /// hold it. In a fleet, a robot its old owner still holds is not answered
-/// (by either): its next frame asks again.
+/// (by either): its next frame asks again. The step is at `now`, when it is
+/// made, not when the frame came: the watchdog counts a robot's silence
+/// from its last step, so a frame that waited for the maker longer than
+/// the watchdog's timeout does not draw a stop right behind its answer.
 fn make_and_answer(
     s: &zenoh::Session,
     k: &Keys,
@@ -258,6 +261,7 @@ fn make_and_answer(
     links: &Links,
     q: Queued,
     shared: Option<SharedState>,
+    now: f64,
 ) {
     let Ok(m) =
         svc.lock().map(
@@ -288,7 +292,7 @@ fn make_and_answer(
         if let Some((m, r)) = made {
             g.adopt(&q.robot, m, r);
         }
-        let a = g.on_parsed(&q.robot, parsed, q.format, q.now);
+        let a = g.on_parsed(&q.robot, parsed, q.format, now);
         g.made(&q.robot);
         a
     }) else {
@@ -314,6 +318,7 @@ fn answer_robot(
             _ => put_as(s, &k.key(robot, "cmd"), &c, format),
         },
         Answer::Error(e) => put_as(s, &k.key(robot, "error"), &e, format),
+        Answer::Answered => {}
     }
 }
 
@@ -460,24 +465,30 @@ pub fn serve(o: &Options, mut config: Config) -> Result<Running, String> {
                 wanted.sort_unstable();
                 wanted.dedup();
                 // This member's own storage first: it holds every state put
-                // since it joined, so a dead member's robots are taken from
-                // it at once. Only robots it has no copy of (it joined after
-                // their last put, or none was ever put) are fetched, and
-                // those back after a silence: while this member heard
-                // nothing, its storage may have missed newer puts too.
+                // since it joined. A released copy (a hand-off) is the last
+                // word and is taken at once. Otherwise the storages are
+                // asked too, and the newest copy wins: the copy here of a
+                // dead member's robot may lack saves that a router's
+                // storage holds (this member's link stalled, or the save
+                // was still on its way). Robots back after a silence are
+                // fetched the same way.
                 let mut fetched: HashMap<String, Option<SharedState>> = HashMap::new();
                 if let Some(g) = own.as_ref().and_then(|o| o.lock().ok()) {
                     wanted.retain(|r| match g.get(r) {
                         Some(state) if !held.contains_key(*r) => {
                             fetched.insert(r.to_string(), Some(state.clone()));
-                            false
+                            !state.released
                         }
                         _ => true,
                     });
                 }
                 if !wanted.is_empty() {
                     let states = crate::share::fetch_many(&s, &k, &wanted);
-                    fetched.extend(wanted.iter().map(|r| r.to_string()).zip(states));
+                    for (r, theirs) in wanted.iter().zip(states) {
+                        let mine = fetched.remove(*r).flatten();
+                        let newest = SharedState::newest(mine.into_iter().chain(theirs));
+                        fetched.insert(r.to_string(), newest);
+                    }
                 }
                 for (r, mine) in held {
                     let theirs = fetched.remove(&r).flatten();
@@ -486,7 +497,8 @@ pub fn serve(o: &Options, mut config: Config) -> Result<Running, String> {
                 }
                 for q in batch {
                     let shared = fetched.get_mut(&q.robot).and_then(Option::take);
-                    make_and_answer(&s, &k, &svc, &links, q, shared);
+                    let now = t0.elapsed().as_secs_f64();
+                    make_and_answer(&s, &k, &svc, &links, q, shared, now);
                 }
             }
         }));

@@ -46,6 +46,11 @@ pub struct Config {
 /// sees the newer one, [`Service::on_shared`]).
 pub const HANDOFF_WAIT: f64 = 1.5;
 
+/// How far behind a hand-off's last seq a frame may be and still count as
+/// answered by the old owner (5 s at 20 Hz); a robot whose seq started
+/// again from 0 after a restart is answered.
+pub const HANDED_SEQS: u64 = 100;
+
 impl Default for Config {
     fn default() -> Self {
         Self {
@@ -86,6 +91,8 @@ pub struct Robot {
     malformed: u64,
     collisions: u64,
     last_seq: u64,
+    /// Restored from a hand-off: the last seq its old owner answered.
+    handed: Option<u64>,
     last_frame: f64,
     /// When anything (a frame, parsed or not) last came for it.
     seen: f64,
@@ -141,6 +148,9 @@ pub enum Answer {
     Cmd(Cmd),
     /// Publish on `error`.
     Error(ErrorMsg),
+    /// Nothing to publish: the robot's old owner answered this frame
+    /// before it handed the robot over ([`SharedState::last_seq`]).
+    Answered,
 }
 
 /// The service's state.
@@ -194,6 +204,8 @@ pub struct Maker {
     saved: Option<operant_core::Snapshot>,
     /// The frames the robot had with that state (a fleet's shared state).
     frames: u64,
+    /// A released shared state's last seq answered ([`Robot`]'s `handed`).
+    handed: Option<u64>,
     file: Option<PathBuf>,
     params: Params,
     default_layout: Option<(SensorLayout, Wheels)>,
@@ -233,6 +245,7 @@ impl Maker {
             malformed: 0,
             collisions: 0,
             last_seq: 0,
+            handed: self.handed,
             last_frame: f64::NAN,
             seen: f64::NAN,
             saved_frames: self.frames,
@@ -398,6 +411,7 @@ impl Service {
             service: self.fleet.as_ref()?.me().to_string(),
             frames: r.frames,
             released,
+            last_seq: Some(r.last_seq),
             state: r.ctl.snapshot(),
         })
     }
@@ -494,6 +508,7 @@ impl Service {
         if let Some(s) = shared {
             m.saved = Some(s.state);
             m.frames = s.frames;
+            m.handed = s.last_seq.filter(|_| s.released);
         }
         Claim::Make(Box::new(m))
     }
@@ -541,6 +556,7 @@ impl Service {
                     service: me.clone(),
                     frames: r.frames,
                     released: false,
+                    last_seq: Some(r.last_seq),
                     state: r.ctl.snapshot(),
                 }
             })
@@ -590,6 +606,7 @@ impl Service {
         Maker {
             saved: self.dormant.remove(id),
             frames: 0,
+            handed: None,
             file: self.state_file(id),
             params: self.config.params.clone(),
             default_layout: self.config.default_layout.clone(),
@@ -667,6 +684,14 @@ impl Service {
                 });
             }
         };
+        // A frame queued during a hand-off that the old owner answered.
+        if let Some(t) = r.handed.take()
+            && s.seq <= t
+            && t - s.seq <= HANDED_SEQS
+        {
+            r.handed = Some(t);
+            return Answer::Answered;
+        }
         let refuse = |r: &mut Robot, error: String| {
             r.malformed += 1;
             Answer::Error(ErrorMsg {

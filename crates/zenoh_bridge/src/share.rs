@@ -3,12 +3,14 @@
 //! `<prefix>/<robot>/snapshot`, and the storage that answers the gets (in
 //! every member, and in `operant-zenoh store`, a router that holds one).
 
+use crate::departures::Departures;
 use crate::service::Service;
 use crate::store::Store;
 use operant_zenoh_wire::Keys;
 use operant_zenoh_wire::messages::SharedState;
+use std::sync::atomic::{AtomicBool, Ordering};
 use std::sync::{Arc, Mutex};
-use std::time::Duration;
+use std::time::{Duration, Instant};
 use zenoh::Wait;
 use zenoh::bytes::Encoding;
 use zenoh::key_expr::KeyExpr;
@@ -101,13 +103,11 @@ fn decode(bytes: &[u8]) -> Option<SharedState> {
 }
 
 /// Put `states` for the storages (each into `own` first, so this member's
-/// storage holds its own puts whatever zenoh's local delivery does). A
-/// periodic save goes on the robot's declared `snapshot` publisher where
-/// `declared` has one (a put on an undeclared key is matched against every
-/// resource, by this session and by every router on the way), which drops
-/// it on a congested link; a released state (a hand-off) goes on its key
-/// and waits for the link (congestion control Block): see
-/// [`declare_snapshot`].
+/// storage holds its own puts whatever zenoh's local delivery does), on the
+/// robot's declared `snapshot` publisher where `declared` has one (a put on
+/// an undeclared key is matched against every resource, by this session
+/// and by every router on the way), else on its key; both wait for the
+/// link (congestion control Block): see [`declare_snapshot`].
 pub fn put(
     s: &zenoh::Session,
     keys: &Keys,
@@ -120,16 +120,10 @@ pub fn put(
             continue;
         };
         let robot = state.robot.clone();
-        let released = state.released;
         if let Ok(mut g) = own.lock() {
             g.insert(state);
         }
-        let bytes = if released {
-            Some(bytes)
-        } else {
-            declared(&robot, bytes)
-        };
-        if let Some(bytes) = bytes {
+        if let Some(bytes) = declared(&robot, bytes) {
             let _ = s
                 .put(keys.key(&robot, "snapshot"), bytes)
                 .encoding(Encoding::APPLICATION_JSON)
@@ -139,13 +133,14 @@ pub fn put(
     }
 }
 
-/// A robot's declared `snapshot` publisher, as [`put`] wants it: for the
-/// periodic saves, with congestion control Drop. A save the next one
-/// repeats is not worth blocking for: a router forwarding a Block sample to
-/// a member whose link is stalled (a pulled cable, until the lease ends)
-/// waits, and holds back everything else the sender sends through it. At
-/// 300 robots across namespaces that stalled the member left answering
-/// them all for longer than the test's 15 s.
+/// A robot's declared `snapshot` publisher, as [`put`] wants it, with
+/// congestion control Block: a new owner restores the last save, so a save
+/// dropped on a congested link would leave it older than `--save-every`
+/// (with Drop, 2 runs of 6 at 300 robots across namespaces restored a state
+/// 17 frames old). The price: a router forwarding a Block sample to a
+/// member whose link is stalled (a pulled cable, until the lease ends, or
+/// zenoh's `congestion_control/block/wait_before_close`, 5 s) waits, and
+/// holds back what the sender sends through it meanwhile.
 pub fn declare_snapshot(
     s: &zenoh::Session,
     keys: &Keys,
@@ -153,7 +148,7 @@ pub fn declare_snapshot(
 ) -> zenoh::Result<zenoh::pubsub::Publisher<'static>> {
     s.declare_publisher(keys.key(robot, "snapshot"))
         .encoding(Encoding::APPLICATION_JSON)
-        .congestion_control(CongestionControl::Drop)
+        .congestion_control(CongestionControl::Block)
         .wait()
 }
 
@@ -188,17 +183,36 @@ pub fn fetch_many(s: &zenoh::Session, keys: &Keys, robots: &[&str]) -> Vec<Optio
     copies.into_iter().map(SharedState::newest).collect()
 }
 
-/// A member's declarations: its token and its watch on the others'.
+/// A member's declarations: its token, its watch on the others' and on its
+/// own links to routers, and the thread that counts departures
+/// ([`Departures`]).
 pub struct Membership {
     _token: zenoh::liveliness::LivelinessToken,
     _watch: zenoh::pubsub::Subscriber<()>,
+    _links: zenoh::session::TransportEventsListener<()>,
+    stop: Arc<AtomicBool>,
+    counter: Option<std::thread::JoinHandle<()>>,
 }
+
+impl Drop for Membership {
+    fn drop(&mut self) {
+        self.stop.store(true, Ordering::Relaxed);
+        if let Some(t) = self.counter.take() {
+            let _ = t.join();
+        }
+    }
+}
+
+/// How often pending departures are looked at.
+const DEPARTURES_EVERY: Duration = Duration::from_millis(50);
 
 /// Join the fleet as `svc`'s member: learn the members already there (a
 /// liveliness get, before this service answers any robot, so that it never
 /// takes a robot that a member it has not heard of yet still answers),
-/// declare this member's token, and follow the members from then on. When a
-/// member comes or goes, the robots this service no longer owns are let go
+/// declare this member's token, and follow the members from then on. A
+/// member that comes counts at once; one whose token goes counts once
+/// [`Departures`] says it left (not when this member lost its router). When
+/// the members change, the robots this service no longer owns are let go
 /// (their states put, released) and `dropped` gets their ids.
 pub fn join(
     s: &zenoh::Session,
@@ -241,31 +255,87 @@ pub fn join(
         .declare_token(keys.fleet_member(&me))
         .wait()
         .map_err(|e| format!("declaring the fleet token: {e}"))?;
-    let (session, k) = (s.clone(), keys.clone());
-    let watch = s
-        .liveliness()
-        .declare_subscriber(keys.fleet_members())
-        .history(true)
-        .callback(move |sample| {
-            let Some(id) = k.member_of(sample.key_expr().as_str()) else {
-                return;
-            };
-            let alive = sample.kind() == SampleKind::Put;
-            let released = match svc.lock() {
-                Ok(mut g) => g.member(id, alive),
-                Err(_) => return,
-            };
+    // What a change of members releases: put, and handed to `dropped`.
+    let release = {
+        let (session, k) = (s.clone(), keys.clone());
+        Arc::new(move |released: Vec<SharedState>| {
             if !released.is_empty() {
                 let ids: Vec<String> = released.iter().map(|r| r.robot.clone()).collect();
                 put(&session, &k, &own, released, |_, b| Some(b));
                 dropped(&ids);
             }
         })
-        .wait()
-        .map_err(|e| format!("watching the fleet's members: {e}"))?;
+    };
+    let routers = s.info().routers_zid().wait().count();
+    let departures = Arc::new(Mutex::new(Departures::new(routers)));
+    let links = {
+        let d = departures.clone();
+        s.info()
+            .transport_events_listener()
+            .callback(move |e| {
+                if e.transport().whatami() == zenoh::config::WhatAmI::Router
+                    && let Ok(mut d) = d.lock()
+                {
+                    d.link(e.kind() == SampleKind::Put, Instant::now());
+                }
+            })
+            .wait()
+            .map_err(|e| format!("watching this member's links: {e}"))?
+    };
+    let watch = {
+        let (k, svc, d, release) = (
+            keys.clone(),
+            svc.clone(),
+            departures.clone(),
+            release.clone(),
+        );
+        s.liveliness()
+            .declare_subscriber(keys.fleet_members())
+            .history(true)
+            .callback(move |sample| {
+                let Some(id) = k.member_of(sample.key_expr().as_str()) else {
+                    return;
+                };
+                if sample.kind() == SampleKind::Delete {
+                    if let Ok(mut d) = d.lock() {
+                        d.gone(id, Instant::now());
+                    }
+                    return;
+                }
+                if let Ok(mut d) = d.lock() {
+                    d.back(id);
+                }
+                if let Ok(released) = svc.lock().map(|mut g| g.member(id, true)) {
+                    release(released);
+                }
+            })
+            .wait()
+            .map_err(|e| format!("watching the fleet's members: {e}"))?
+    };
+    let stop = Arc::new(AtomicBool::new(false));
+    let counter = {
+        let stop = stop.clone();
+        std::thread::spawn(move || {
+            while !stop.load(Ordering::Relaxed) {
+                std::thread::sleep(DEPARTURES_EVERY);
+                let due = departures
+                    .lock()
+                    .map(|mut d| d.due(Instant::now()))
+                    .unwrap_or_default();
+                for id in due {
+                    if let Ok(released) = svc.lock().map(|mut g| g.member(&id, false)) {
+                        release(released);
+                    }
+                }
+            }
+        })
+    };
     Ok(Membership {
         _token: token,
         _watch: watch,
+        _links: links,
+        stop,
+        counter: Some(counter),
     })
 }
 

@@ -60,6 +60,7 @@ mod tests {
             service: service.into(),
             frames,
             released,
+            last_seq: None,
             state: Controller::new(Params::default(), l, w).unwrap().snapshot(),
         }
     }

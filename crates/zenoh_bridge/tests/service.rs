@@ -22,6 +22,7 @@ fn error_of(a: Answer) -> String {
     match a {
         Answer::Error(e) => e.error,
         Answer::Cmd(c) => panic!("expected an error, got {c:?}"),
+        Answer::Answered => panic!("expected an error, got none"),
     }
 }
 
@@ -204,6 +205,7 @@ fn cmd_of(a: Answer) -> operant_zenoh::messages::Cmd {
     match a {
         Answer::Cmd(c) => c,
         Answer::Error(e) => panic!("expected a command, got {e:?}"),
+        Answer::Answered => panic!("expected a command, got none"),
     }
 }
 
@@ -512,6 +514,7 @@ fn a_fleet_member_answers_only_its_share_and_lets_a_robot_go_when_a_member_joins
     assert_eq!(released.len(), 1);
     let r = &released[0];
     assert!(r.released && r.service == "a" && r.frames == 40 && r.robot == x);
+    assert_eq!(r.last_seq, Some(40), "the last frame a answered");
     assert!(alone.robots.is_empty());
     assert_eq!(alone.admit(&x), Admission::Elsewhere);
     // b takes it from that state at once: learning and frame count go on.
@@ -520,12 +523,24 @@ fn a_fleet_member_answers_only_its_share_and_lets_a_robot_go_when_a_member_joins
     };
     let made = m.make(None);
     b.adopt(&x, *m, made);
+    // Frames b queued while a still answered them are not answered again.
+    for seq in [39, 40] {
+        assert!(matches!(
+            b.on_sense(&x, &frame(seq, false), 0.1),
+            Answer::Answered
+        ));
+    }
     assert!(matches!(
         b.on_sense(&x, &frame(41, false), 0.1),
         Answer::Cmd(_)
     ));
     assert_eq!(b.robots[&x].ctl.state().zm_fear, learned.zm_fear);
     assert_eq!(b.status(&x, 0.1).unwrap().frames, 41);
+    // Once past the hand-off, an old seq is a robot that started again.
+    assert!(matches!(
+        b.on_sense(&x, &frame(1, false), 0.2),
+        Answer::Cmd(_)
+    ));
 }
 
 #[test]

@@ -209,6 +209,12 @@ pub struct SharedState {
     /// service still answers the robot, and a new owner waits for it to let
     /// go while it is alive.
     pub released: bool,
+    /// The seq of the last frame the putting service answered. A new owner
+    /// restoring a released state leaves a frame up to it unanswered (one
+    /// it queued while the hand-off went on: the old owner answered it).
+    /// Absent in copies from before it was added.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub last_seq: Option<u64>,
     /// The learned state.
     pub state: operant_core::Snapshot,
 }
