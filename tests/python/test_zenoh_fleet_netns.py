@@ -19,10 +19,10 @@ from conftest import cargo_bin, cargo_example, stop_all
 from fleet_common import assert_nothing_lost, assert_restored, kill_member, owner, wait_for, zenoh_config
 from netns import Net, unavailable
 
-# Issue 20 asks for 300. At 300, 20 runs of 24 in session 19 passed. The
-# others missed the 2 s for a killed member's robots: the token deletion
-# reached the other members 0.65-2 s after kill -9 (docs/zenoh.md,
-# "Across hosts"). The test command runs 120 (0.1 s each way there);
+# Issue 20 asks for 300. At 300, 14 runs of 16 of session 19's final code
+# passed. The other two missed the 2 s for a killed member's robots: its
+# token's deletion reached the other members 1.3 and 2.0 s after kill -9
+# (docs/zenoh.md, "Across hosts"). The test command runs 120;
 # OPERANT_NETNS_ROBOTS=300 runs the issue's number.
 N = int(os.environ.get("OPERANT_NETNS_ROBOTS", 120))
 ROBOTS = [f"bot{i}" for i in range(N)]
