@@ -22,7 +22,8 @@ from netns import Net, unavailable
 # Issue 20 asks for 300. At 300, 14 runs of 16 of session 19's final code
 # passed. The other two missed the 2 s for a killed member's robots: its
 # token's deletion reached the other members 1.3 and 2.0 s after kill -9
-# (docs/zenoh.md, "Across hosts"). The test command runs 120;
+# (docs/zenoh.md, "Across hosts"); on session 20's machine 2 of 6 passed,
+# the deletion crossing between the routers late. The test command runs 120;
 # OPERANT_NETNS_ROBOTS=300 runs the issue's number.
 N = int(os.environ.get("OPERANT_NETNS_ROBOTS", 120))
 ROBOTS = [f"bot{i}" for i in range(N)]
