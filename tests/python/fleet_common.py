@@ -35,14 +35,19 @@ def owner(robot, live):
     return max(sorted(live), key=lambda s: weight(s, robot))
 
 
-def zenoh_config(path, endpoints, mode="client", listen=None, lease_ms=LEASE_MS):
+def zenoh_config(path, endpoints, mode="client", listen=None, lease_ms=LEASE_MS, block_ms=None):
     """A zenoh config file: `mode`, connecting to `endpoints`, no
-    multicast scouting, the short lease."""
+    multicast scouting, the short lease; `block_ms`, if given, is zenoh's
+    `wait_before_close` (how long a sample with congestion control Block
+    waits for a stalled link before zenoh closes its session)."""
+    tx = {"lease": lease_ms, "keep_alive": 4}
+    if block_ms is not None:
+        tx["queue"] = {"congestion_control": {"block": {"wait_before_close": int(block_ms * 1000)}}}
     cfg = {
         "mode": mode,
         "connect": {"endpoints": list(endpoints)},
         "scouting": {"multicast": {"enabled": False}},
-        "transport": {"link": {"tx": {"lease": lease_ms, "keep_alive": 4}}},
+        "transport": {"link": {"tx": tx}},
     }
     if listen:
         cfg["listen"] = {"endpoints": list(listen)}

@@ -23,7 +23,8 @@ from netns import Net, unavailable
 # passed. The other two missed the 2 s for a killed member's robots: its
 # token's deletion reached the other members 1.3 and 2.0 s after kill -9
 # (docs/zenoh.md, "Across hosts"); on session 20's machine 2 of 6 passed,
-# the deletion crossing between the routers late. The test command runs 120;
+# the deletion crossing between the routers late; on session 21's, 10 of 10,
+# and 4 of 4 with the routers' `BLOCK_MS`. The test command runs 120;
 # OPERANT_NETNS_ROBOTS=300 runs the issue's number.
 N = int(os.environ.get("OPERANT_NETNS_ROBOTS", 120))
 ROBOTS = [f"bot{i}" for i in range(N)]
@@ -34,6 +35,14 @@ LOSS = float(os.environ.get("OPERANT_NETNS_LOSS", 0.01))
 # (the whole fleet shares two cores) is not taken for cut off, short enough
 # that a pulled cable is noticed in seconds (zenoh's default is 10 s).
 LEASE_MS = 3000
+# The routers' `wait_before_close`, as in config/secure/router.json5: with
+# zenoh's 5 s, a router forwarding shared states (congestion control Block)
+# to the member whose cable is pulled stalled everything it routes until
+# the lease (3 s) closed that member; under load the members' watchdogs
+# then fired for every robot. Beside two busy loops, 3 runs of 18 failed
+# with 5 s (two at the cable pull, that stall; one at the kill, a token's
+# deletion 1.6 s late), none of 13 with 1 s (session 21).
+BLOCK_MS = 1000
 SAVE_EVERY = float(os.environ.get("OPERANT_NETNS_SAVE_EVERY", 0.5))
 HOSTS = {"r1": 1, "r2": 2, "s1": 11, "s2": 12, "s3": 13, "g": 20}
 
@@ -116,7 +125,9 @@ def hosts(tmp_path):
         for i, r in enumerate(("r1", "r2")):
             # The router listens on its host's loopback; its relay on the
             # host's address is the only way in.
-            cfg = zenoh_config(tmp_path / f"{r}.json5", [at["r1"]] if i else [], mode="router", lease_ms=LEASE_MS)
+            cfg = zenoh_config(
+                tmp_path / f"{r}.json5", [at["r1"]] if i else [], mode="router", lease_ms=LEASE_MS, block_ms=BLOCK_MS
+            )
             spawn(r, r, [exe, "--config", str(cfg), "--listen", f"tcp/127.0.0.1:{PORT}", "store"])
             relays[r] = spawn(
                 r,

@@ -283,11 +283,12 @@ pub fn join(
             .map_err(|e| format!("watching this member's links: {e}"))?
     };
     let watch = {
-        let (k, svc, d, release) = (
+        let (k, svc, d, release, me) = (
             keys.clone(),
             svc.clone(),
             departures.clone(),
             release.clone(),
+            me.clone(),
         );
         s.liveliness()
             .declare_subscriber(keys.fleet_members())
@@ -297,6 +298,10 @@ pub fn join(
                     return;
                 };
                 if sample.kind() == SampleKind::Delete {
+                    // Its own token goes with its router link: not news.
+                    if id != me {
+                        eprintln!("operant-zenoh: fleet member {id}'s token went");
+                    }
                     if let Ok(mut d) = d.lock() {
                         d.gone(id, Instant::now());
                     }
@@ -305,7 +310,12 @@ pub fn join(
                 if let Ok(mut d) = d.lock() {
                     d.back(id);
                 }
-                if let Ok(released) = svc.lock().map(|mut g| g.member(id, true)) {
+                if let Ok(released) = svc.lock().map(|mut g| {
+                    if g.fleet().is_some_and(|f| !f.is_live(id)) {
+                        eprintln!("operant-zenoh: fleet member {id} joined");
+                    }
+                    g.member(id, true)
+                }) {
                     release(released);
                 }
             })
@@ -323,6 +333,9 @@ pub fn join(
                     .map(|mut d| d.due(Instant::now()))
                     .unwrap_or_default();
                 for id in due {
+                    eprintln!(
+                        "operant-zenoh: fleet member {id} left: its robots are dealt out again"
+                    );
                     if let Ok(released) = svc.lock().map(|mut g| g.member(&id, false)) {
                         release(released);
                     }
