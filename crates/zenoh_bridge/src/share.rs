@@ -362,13 +362,66 @@ pub struct StoreRouter {
 /// Open a zenoh session in router mode with `o`'s endpoints and hold the
 /// fleet's shared states in it, as a zenohd router with a storage would.
 pub fn serve_store(o: &operant_zenoh_wire::Options) -> Result<StoreRouter, String> {
-    let mut c = operant_zenoh_wire::zenoh_config(o)?;
-    c.insert_json5("mode", "\"router\"")
-        .map_err(|e| e.to_string())?;
+    let c = router_config(o)?;
     let session = zenoh::open(c).wait().map_err(|e| format!("zenoh: {e}"))?;
     let storage = storage(&session, &Keys::new(&o.prefix), |_| {})?;
     Ok(StoreRouter {
         storage,
         _session: session,
     })
+}
+
+/// How long, when no configuration file decides, a router waits for a
+/// stalled link before zenoh closes that session (its
+/// `wait_before_close`, 5 s by default, longer than a short lease): a
+/// router forwarding shared states (congestion control Block) to a member
+/// cut off holds back everything it routes while it waits.
+pub const ROUTER_BLOCK_WAIT: Duration = Duration::from_secs(1);
+
+/// A router's zenoh configuration for `o` (`operant-zenoh store`, either
+/// kind): [`operant_zenoh_wire::zenoh_config`], router mode, and without a
+/// configuration file [`ROUTER_BLOCK_WAIT`].
+pub fn router_config(o: &operant_zenoh_wire::Options) -> Result<zenoh::Config, String> {
+    let mut c = operant_zenoh_wire::zenoh_config(o)?;
+    c.insert_json5("mode", "\"router\"")
+        .map_err(|e| e.to_string())?;
+    if o.config_file.is_none() {
+        c.insert_json5(
+            "transport/link/tx/queue/congestion_control/block/wait_before_close",
+            &ROUTER_BLOCK_WAIT.as_micros().to_string(),
+        )
+        .map_err(|e| e.to_string())?;
+    }
+    Ok(c)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn block_wait(c: &zenoh::Config) -> String {
+        c.get_json("transport/link/tx/queue/congestion_control/block/wait_before_close")
+            .unwrap()
+    }
+
+    #[test]
+    fn a_router_waits_a_second_for_a_stalled_link_unless_a_file_decides() {
+        let ours = router_config(&operant_zenoh_wire::Options::default()).unwrap();
+        assert_eq!(block_wait(&ours), "1000000");
+        assert_eq!(ours.get_json("mode").unwrap(), "\"router\"");
+        // A member's session keeps zenoh's own.
+        let member = operant_zenoh_wire::zenoh_config(&Default::default()).unwrap();
+        assert_eq!(block_wait(&member), "5000000");
+        let dir = std::env::temp_dir().join(format!("operant-block-{}", std::process::id()));
+        std::fs::create_dir_all(&dir).unwrap();
+        let file = dir.join("r.json5");
+        std::fs::write(&file, "{ mode: \"router\" }").unwrap();
+        let theirs = router_config(&operant_zenoh_wire::Options {
+            config_file: Some(file),
+            ..Default::default()
+        })
+        .unwrap();
+        assert_eq!(block_wait(&theirs), "5000000");
+        std::fs::remove_dir_all(&dir).unwrap();
+    }
 }

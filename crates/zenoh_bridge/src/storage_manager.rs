@@ -50,9 +50,7 @@ impl Drop for ManagedRouter {
 /// storage it did not start (an unknown volume, say: zenohd only logs
 /// that), is an error here, not a panic.
 pub fn serve(o: &operant_zenoh_wire::Options) -> Result<ManagedRouter, String> {
-    let mut c = operant_zenoh_wire::zenoh_config(o)?;
-    c.insert_json5("mode", "\"router\"")
-        .map_err(|e| e.to_string())?;
+    let mut c = crate::share::router_config(o)?;
     // Every sample a storage keeps needs a timestamp: the router stamps
     // those that come without (zenohd's default for routers).
     c.insert_json5("timestamping/enabled", "{router: true}")
