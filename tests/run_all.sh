@@ -18,8 +18,9 @@ fi
 # (tests/python/test_zenoh_secure.py, crates/zenoh_bridge/config/secure/make-certs.sh),
 # python3-enki2 (the Enki simulator, for the system python) and python3-venv
 # for tests/enki, iproute2 (`ip netns`, veth) for the fleet test across
-# network namespaces (tests/python/test_zenoh_fleet_netns.py).
-DEBS=(libclang-dev openssl python3-enki2 python3-venv iproute2)
+# network namespaces (tests/python/test_zenoh_fleet_netns.py), curl for
+# zenohd's sources from crates.io.
+DEBS=(libclang-dev openssl python3-enki2 python3-venv iproute2 curl)
 if [ ${#DEBS[@]} -gt 0 ]; then
   missing=()
   for p in "${DEBS[@]}"; do dpkg -s "$p" >/dev/null 2>&1 || missing+=("$p"); done
@@ -47,13 +48,15 @@ cargo test --workspace --quiet
 
 # Python tests against independent peers (fmpy, eclipse-zenoh, pymavlink,
 # python-can, cantools): a venv under the repo with the pinned packages.
-# zenohd itself from crates.io (issue 20), opt-in with OPERANT_BUILD_ZENOHD=1:
-# its build takes 5 to 12 minutes more on two cores. The storage tests then
-# run on zenohd routers as well as on `store --storage-manager`.
-if [ "${OPERANT_BUILD_ZENOHD:-0}" = 1 ] && [ -z "${OPERANT_ZENOHD:-}" ]; then
+# zenohd itself from crates.io at the zenoh version operant pins, with its
+# storage manager plugin, unoptimised (about 3 minutes on two cores): the
+# storage tests then run on zenohd routers as well as on `store
+# --storage-manager`. OPERANT_ZENOHD=PATH uses a zenohd of your own;
+# OPERANT_BUILD_ZENOHD=0 skips those variants (they are reported as skipped).
+if [ "${OPERANT_BUILD_ZENOHD:-1}" = 1 ] && [ -z "${OPERANT_ZENOHD:-}" ]; then
   log "zenohd and its storage manager plugin (target/zenohd)"
   [ -x target/zenohd/zenohd ] ||
-    CARGO_TARGET_DIR="$PWD/target/zenohd-build" bash crates/zenoh_bridge/config/build-zenohd.sh target/zenohd
+    CARGO_TARGET_DIR="$PWD/target/zenohd-build" bash crates/zenoh_bridge/config/build-zenohd.sh target/zenohd dev
   export OPERANT_ZENOHD="$PWD/target/zenohd/zenohd"
 fi
 

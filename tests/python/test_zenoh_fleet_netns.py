@@ -19,14 +19,15 @@ from conftest import cargo_bin, cargo_example, stop_all
 from fleet_common import assert_nothing_lost, assert_restored, kill_member, owner, wait_for, zenoh_config
 from netns import Net, unavailable
 
-# Issue 20 asks for 300. At 300, 14 runs of 16 of session 19's final code
-# passed. The other two missed the 2 s for a killed member's robots: its
-# token's deletion reached the other members 1.3 and 2.0 s after kill -9
-# (docs/zenoh.md, "Across hosts"); on session 20's machine 2 of 6 passed,
-# the deletion crossing between the routers late; on session 21's, 10 of 10,
-# and 4 of 4 with the routers' `BLOCK_MS`. The test command runs 120;
-# OPERANT_NETNS_ROBOTS=300 runs the issue's number.
-N = int(os.environ.get("OPERANT_NETNS_ROBOTS", 120))
+# Issue 20 asks for 300, and the test command runs 300. At 300, 14 runs of
+# 16 of session 19's final code passed; the other two missed the 2 s for a
+# killed member's robots: its token's deletion reached the other members
+# 1.3 and 2.0 s after kill -9 (docs/zenoh.md, "Across hosts"). Session 20's
+# machine passed 2 of 6, so the test command ran 120 until session 22:
+# with the routers' `BLOCK_MS`, 21 of 21 passed on session 21's machine and
+# 20 of 20 on session 22's, half of them beside two busy loops.
+# OPERANT_NETNS_ROBOTS=120 runs the lighter fleet.
+N = int(os.environ.get("OPERANT_NETNS_ROBOTS", 300))
 ROBOTS = [f"bot{i}" for i in range(N)]
 PORT = 7447
 DELAY_MS = float(os.environ.get("OPERANT_NETNS_DELAY_MS", 5))

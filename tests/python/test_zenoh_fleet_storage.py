@@ -10,7 +10,7 @@ Python's zenoh checks the storages' replies itself.
 With OPERANT_ZENOHD=DIR/zenohd (crates/zenoh_bridge/config/build-zenohd.sh
 DIR: zenohd 1.10.2 and its storage manager plugin from crates.io) the same
 test also runs on two zenohd routers holding the same storage; the test
-command does not build zenohd (5 to 12 minutes more on two cores)."""
+command builds zenohd (unoptimised, about 3 minutes) and sets it."""
 
 import json
 import os
@@ -69,7 +69,7 @@ def client(port, within=10.0):
     [
         "operant-zenoh",
         pytest.param(
-            "zenohd", marks=pytest.mark.skipif(not ZENOHD, reason="OPERANT_ZENOHD (a zenohd binary) is not set")
+            "zenohd", marks=pytest.mark.skipif(not ZENOHD, reason="OPERANT_ZENOHD (a zenohd binary) is not set: tests/run_all.sh builds one unless OPERANT_BUILD_ZENOHD=0")
         ),
     ],
 )

@@ -32,7 +32,7 @@ ZENOHD = os.environ.get("OPERANT_ZENOHD")
     params=[
         "operant-zenoh",
         pytest.param(
-            "zenohd", marks=pytest.mark.skipif(not ZENOHD, reason="OPERANT_ZENOHD (a zenohd binary) is not set")
+            "zenohd", marks=pytest.mark.skipif(not ZENOHD, reason="OPERANT_ZENOHD (a zenohd binary) is not set: tests/run_all.sh builds one unless OPERANT_BUILD_ZENOHD=0")
         ),
     ]
 )

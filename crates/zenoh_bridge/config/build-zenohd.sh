@@ -4,7 +4,11 @@
 # plugin built with other zenoh features ("Plugin compatibility mismatch"),
 # and a plugin built on its own lacks zenohd's `runtime_plugins`.
 #
-#   build-zenohd.sh DIR        (5 to 12 minutes on two cores)
+#   build-zenohd.sh DIR [release|dev]
+#
+# release (the default, for a deployment) takes 5 to 12 minutes on two
+# cores; dev (unoptimised, no debug info: what the test command builds for
+# its storage tests) about 3.
 #
 # Writes DIR/zenohd and DIR/libzenoh_plugin_storage_manager.so side by side
 # (zenohd looks for plugins beside itself). Then, for example:
@@ -12,7 +16,13 @@
 #   DIR/zenohd -c router.json5                       # secure/router.json5
 #   OPERANT_ZENOHD=DIR/zenohd pytest tests/python/test_zenoh_fleet_storage.py
 set -euo pipefail
-out=${1:?usage: build-zenohd.sh DIR}
+out=${1:?usage: build-zenohd.sh DIR [release|dev]}
+profile=${2:-release}
+case "$profile" in
+  release) dir=release ;;
+  dev) dir=debug; export CARGO_PROFILE_DEV_DEBUG=false ;;
+  *) echo "build-zenohd.sh: profile must be release or dev, not $profile" >&2; exit 2 ;;
+esac
 version=1.10.2
 mkdir -p "$out"
 out=$(cd "$out" && pwd)
@@ -27,6 +37,6 @@ done
 cp zenohd/Cargo.lock .
 printf '[workspace]\nmembers = ["zenohd", "zenoh-plugin-storage-manager"]\nresolver = "2"\n' > Cargo.toml
 target=${CARGO_TARGET_DIR:-$ws/target}
-cargo build --release -p zenohd -p zenoh-plugin-storage-manager --target-dir "$target"
-cp "$target/release/zenohd" "$target/release/libzenoh_plugin_storage_manager.so" "$out/"
-echo "zenohd $version and its storage manager plugin in $out"
+cargo build --profile "$profile" -p zenohd -p zenoh-plugin-storage-manager --target-dir "$target"
+cp "$target/$dir/zenohd" "$target/$dir/libzenoh_plugin_storage_manager.so" "$out/"
+echo "zenohd $version ($profile) and its storage manager plugin in $out"
