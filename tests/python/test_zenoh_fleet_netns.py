@@ -24,8 +24,9 @@ from netns import Net, unavailable
 # killed member's robots: its token's deletion reached the other members
 # 1.3 and 2.0 s after kill -9 (docs/zenoh.md, "Across hosts"). Session 20's
 # machine passed 2 of 6, so the test command ran 120 until session 22:
-# with the routers' `BLOCK_MS`, 21 of 21 passed on session 21's machine and
-# 20 of 20 on session 22's, half of them beside two busy loops.
+# with the routers' `BLOCK_MS`, 21 of 21 passed on session 21's machine (17
+# beside two busy loops) and 20 of 20 on session 22's (10 beside two, 5
+# beside one); kill -9 was answered again in 0.51-0.83 s.
 # OPERANT_NETNS_ROBOTS=120 runs the lighter fleet.
 N = int(os.environ.get("OPERANT_NETNS_ROBOTS", 300))
 ROBOTS = [f"bot{i}" for i in range(N)]

@@ -6,8 +6,10 @@
 //! session's robots back to back). Prints frames sent, commands received,
 //! frames lost, and the round trip's p50, p90, p99 and max:
 //! `cargo run --release -p operant-zenoh --example fleet [ROBOTS] [HZ] [SECONDS] [SESSIONS]`.
-//! `FLEET_CONNECT=ENDPOINT` measures a service in another process instead;
-//! `ECHO=1` measures a plain zenoh echo instead of the service (the baseline:
+//! `FLEET_CONNECT=ENDPOINT` measures a service in another process instead
+//! (`ECHO_LISTEN=ENDPOINT` runs only the echo, there, until killed; then
+//! `ECHO=1 FLEET_CONNECT=ENDPOINT` measures it: `benches/fleet_apart/run.sh` runs
+//! both); `ECHO=1` measures a plain zenoh echo instead of the service (the baseline:
 //! the same keys and QoS, each frame answered with a command of its `seq`,
 //! no model). `SERVICES=N`: a router (`operant-zenoh store`'s) between
 //! the robots and N fleet services (`--fleet s0..`), or with `ECHO=1` one
@@ -51,9 +53,11 @@ fn stall_probe(seconds: f64) -> (usize, f64, f64) {
 /// The baseline service: a plain zenoh peer that answers every frame on the
 /// robot's `cmd` key (a publisher declared per robot, Block and express, as
 /// the service's) with a command carrying the frame's `seq`; it listens on
-/// a loopback port, or opens with `hub` (a router's client).
+/// a loopback port (`at`, or a free one), or opens with `hub` (a router's
+/// client).
 fn echo_loopback(
     hub: Option<&operant_zenoh::net::Options>,
+    at: Option<String>,
 ) -> (
     zenoh::Session,
     zenoh::pubsub::Subscriber<()>,
@@ -64,7 +68,7 @@ fn echo_loopback(
         seq: u64,
     }
     let endpoint = hub.map_or_else(
-        || free_loopback_endpoint().unwrap(),
+        || at.unwrap_or_else(|| free_loopback_endpoint().unwrap()),
         |h| h.connect[0].clone(),
     );
     let server = match hub {
@@ -141,6 +145,14 @@ fn main() {
         watchdog: 60.0,
         ..Default::default()
     };
+    // ECHO_LISTEN=ENDPOINT: only the echo, listening there until killed,
+    // for a `FLEET_CONNECT` run against it in another process.
+    if let Ok(at) = std::env::var("ECHO_LISTEN") {
+        let _echo = echo_loopback(None, Some(at));
+        loop {
+            std::thread::park();
+        }
+    }
     // FLEET_CONNECT=ENDPOINT: measure a service running in another process
     // (`operant-zenoh --listen ENDPOINT serve --watchdog 60`) instead of one
     // in this process.
@@ -188,7 +200,7 @@ fn main() {
                 ..Default::default()
             };
             let members = if echo {
-                let (s, sub, _) = echo_loopback(Some(&o));
+                let (s, sub, _) = echo_loopback(Some(&o), None);
                 echo_peer = Some((s, sub));
                 Vec::new()
             } else {
@@ -209,7 +221,7 @@ fn main() {
             (members, robots_side)
         }
         Err(_) if echo => {
-            let (s, sub, c) = echo_loopback(None);
+            let (s, sub, c) = echo_loopback(None, None);
             echo_peer = Some((s, sub));
             (Vec::new(), c)
         }
