@@ -55,8 +55,11 @@ cargo test --workspace --quiet
 # OPERANT_BUILD_ZENOHD=0 skips those variants (they are reported as skipped).
 if [ "${OPERANT_BUILD_ZENOHD:-1}" = 1 ] && [ -z "${OPERANT_ZENOHD:-}" ]; then
   log "zenohd and its storage manager plugin (target/zenohd)"
-  [ -x target/zenohd/zenohd ] ||
+  # Its build tree (1.3 GB) goes once the two files are out of it.
+  if [ ! -x target/zenohd/zenohd ]; then
     CARGO_TARGET_DIR="$PWD/target/zenohd-build" bash crates/zenoh_bridge/config/build-zenohd.sh target/zenohd dev
+    rm -rf target/zenohd-build
+  fi
   export OPERANT_ZENOHD="$PWD/target/zenohd/zenohd"
 fi
 
