@@ -224,6 +224,31 @@ impl Controller {
         &self.xl
     }
 
+    /// The CS activities x1 (eq 1) the drives and the map acted on in the
+    /// last step: proximity CSs first, then light CSs.
+    pub fn cs_activity(&self) -> &[f64] {
+        &self.x
+    }
+
+    /// The angular-velocity map's activation xm (eq 9) in the last step;
+    /// its argmax is eq 10's J (unless `escape` chose the least-inhibited node).
+    pub fn map_activity(&self) -> &[f64] {
+        &self.xm
+    }
+
+    /// Eq 9's excitatory component in the last step (eq 8 on the desired
+    /// node; `sigma_desired` wide unless pleasure won): `map_activity` less
+    /// this is the conditioned input.
+    pub fn excitatory(&self) -> &[f64] {
+        let p = &self.params;
+        let narrow = p.desired_in_approach || self.last.winner_drive != Some(Drive::Pleasure);
+        if self.kernel_desired.is_some() && narrow {
+            &self.gx_desired
+        } else {
+            &self.gx
+        }
+    }
+
     /// The target angle that makes node `k` the desired node: how the training
     /// protocol of section 5 "turns on" one node of the map.
     pub fn target_angle_for_node(&self, k: usize) -> f64 {
@@ -437,8 +462,8 @@ impl Controller {
 
         // Eqs 3 and 9: the winner's polyvalent cells add their learned Gaussian.
         let zm = match winner_drive {
-            Some(Drive::Fear) => Some(&mut st.zm_fear),
-            Some(Drive::Pleasure) => Some(&mut st.zm_pleasure),
+            Some(Drive::Fear) => Some(&st.zm_fear),
+            Some(Drive::Pleasure) => Some(&st.zm_pleasure),
             None => None,
         };
         // Eq 9's excitatory component: its own width with `sigma_desired`
@@ -466,12 +491,59 @@ impl Controller {
             }
             None => self.xm.copy_from_slice(excitatory),
         }
-        // Eq 10: the winning node's angular velocity; with `escape`, at a
-        // collision the least-inhibited node (unless the inhibition is flat).
-        let mut j = eq::argmax(&self.xm);
-        if p.escape && frame.collision && winner_drive == Some(Drive::Fear) {
-            j = eq::least_inhibited(&self.xm, excitatory, &mut self.target2).unwrap_or(j);
+        let n = self.params.nodes;
+        let (right, left) = sides(n);
+        // Eq 10's winner with a head start for the side of the map the last
+        // winner was on (`side_hysteresis`), in proportion to the conditioned
+        // input: a robot facing an obstacle keeps turning one way.
+        if p.side_hysteresis > 0.0
+            && winner_drive == Some(Drive::Fear)
+            && let Some(w) = st.last_winner
+        {
+            let w = w as usize;
+            let side = if right.contains(&w) {
+                right.clone()
+            } else if left.contains(&w) {
+                left.clone()
+            } else {
+                0..0
+            };
+            let size = self
+                .xm
+                .iter()
+                .zip(excitatory)
+                .map(|(&x, &g)| (x - g).abs())
+                .sum::<f64>()
+                / n as f64;
+            let bonus = p.side_hysteresis * size;
+            self.xm[side].iter_mut().for_each(|v| *v += bonus);
         }
+        // Eq 10: the winning node; with `escape`, at a contact the
+        // least-inhibited node instead, unless the learned inhibition is flat
+        // (an untrained robot pushes on, Fig 11's first point).
+        let mut j = eq::argmax(&self.xm);
+        let mut reverse = false;
+        let mut escape_steps = 0;
+        if p.escape && frame.collision {
+            if p.escape_persist && winner_drive != Some(Drive::Pleasure) {
+                // The fear population's map on the STM trace (held since the
+                // contact began), whatever the present CSs read.
+                fear_map(&self.xl[..np], st.zm_fear.as_slice(), &mut self.target2);
+                let f = self.target2[0];
+                if self.target2.iter().any(|&v| v != f) {
+                    let k = if st.last_collision {
+                        st.escape_steps
+                    } else {
+                        0
+                    };
+                    escape_steps = k.saturating_add(1);
+                    (j, reverse) = persistent_escape(&self.target2, k);
+                }
+            } else if winner_drive == Some(Drive::Fear) {
+                j = eq::least_inhibited(&self.xm, excitatory, &mut self.target2).unwrap_or(j);
+            }
+        }
+        st.escape_steps = escape_steps;
         let omega = self.omega[j];
 
         // Learning: eq 5 for each drive, eq 7 or 11 for the winner's population.
@@ -484,6 +556,11 @@ impl Controller {
                     eq::eq5_drive_learning(z.as_mut_slice(), &self.xl, p.l, p.p, fy);
                 }
             }
+            let zm = match winner_drive {
+                Some(Drive::Fear) => Some(&mut st.zm_fear),
+                Some(Drive::Pleasure) => Some(&mut st.zm_pleasure),
+                None => None,
+            };
             if let (Some(drive), Some(zm)) = (winner_drive, zm) {
                 let ucs = match drive {
                     Drive::Fear => collision_ucs,
@@ -533,7 +610,12 @@ impl Controller {
             food,
         };
 
-        let (wheel_left, wheel_right) = self.wheels.decompose(self.wheels.cruise_speed, omega);
+        let v = if reverse {
+            -self.wheels.cruise_speed
+        } else {
+            self.wheels.cruise_speed
+        };
+        let (wheel_left, wheel_right) = self.wheels.decompose(v, omega);
         Ok(MotorCommand {
             omega,
             wheel_left,
@@ -544,6 +626,63 @@ impl Controller {
             hunger,
         })
     }
+}
+
+/// The map's two sides: the nodes turning clockwise (right) and
+/// counter-clockwise (left); the centre node of an odd map is in neither.
+fn sides(n: usize) -> (std::ops::Range<usize>, std::ops::Range<usize>) {
+    (0..n / 2, n.div_ceil(2)..n)
+}
+
+/// sum_i x_i zm_ij over the proximity CSs' columns of the fear population.
+fn fear_map(x: &[f64], zm: &[f64], out: &mut [f64]) {
+    let n = out.len();
+    out.iter_mut().for_each(|v| *v = 0.0);
+    for (&xi, col) in x.iter().zip(zm.chunks_exact(n.max(1))) {
+        for (o, &z) in out.iter_mut().zip(col) {
+            *o += xi * z;
+        }
+    }
+}
+
+/// The `escape_persist` escape on the fear map `c` at the `k`-th step of a
+/// contact: the side whose summed inhibition is least first, its nodes in
+/// order of least inhibition, each driven forward and then backing (a
+/// command that did not free the robot is not repeated), then the other
+/// side's. Returns the node and whether it backs.
+fn persistent_escape(c: &[f64], k: u32) -> (usize, bool) {
+    let (right, left) = sides(c.len());
+    let len = right.len().max(1) as u32;
+    let mass = |r: &std::ops::Range<usize>| c[r.clone()].iter().sum::<f64>();
+    let right_first = mass(&right) >= mass(&left);
+    let phase = k % (4 * len);
+    let side = if right_first == (phase < 2 * len) {
+        right
+    } else {
+        left
+    };
+    let idx = phase % (2 * len);
+    (
+        nth_least_inhibited(c, side, (idx / 2) as usize),
+        idx % 2 == 1,
+    )
+}
+
+/// The node of `range` with the `r`-th largest value of `c` (0: the
+/// largest; ties to the lower index), without sorting or allocating.
+fn nth_least_inhibited(c: &[f64], range: std::ops::Range<usize>, r: usize) -> usize {
+    let better = |a: usize, b: usize| c[a] > c[b] || (c[a] == c[b] && a < b);
+    let mut last: Option<usize> = None;
+    for _ in 0..=r.min(range.len().saturating_sub(1)) {
+        last = range
+            .clone()
+            .filter(|&k| last.is_none_or(|l| better(l, k)))
+            .fold(None, |best: Option<usize>, k| match best {
+                Some(b) if better(b, k) => Some(b),
+                _ => Some(k),
+            });
+    }
+    last.unwrap_or(range.start)
 }
 
 /// Collisions over which `a_adapt`'s level is a plain mean; a running mean after.

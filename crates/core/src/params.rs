@@ -178,6 +178,27 @@ pub struct Params {
     /// unchanged. Escaping whenever no node is active, not only at contact,
     /// spins the Khepera in place (0.40 of the avoider's cells).
     pub escape: bool,
+    /// With `escape`: at a contact the escape reads the fear population's
+    /// learned map on the STM trace (the pattern before contact, held while
+    /// it lasts), takes the side of the map whose summed inhibition is least
+    /// (Fig 12's contrast, not the near-tie between the map's two ends), and
+    /// while the contact lasts steps through that side's nodes in order of
+    /// least inhibition, each forward then backing, then the other side's:
+    /// a command that did not free the robot is not repeated. Off: `escape`
+    /// picks the least-inhibited node on every contact step. Measured (seeds
+    /// 1-20, Fig 11's evaluation, docs/findings.md): the trained Khepera,
+    /// flipping between the map's two ends 46 degrees a step against a box,
+    /// and the octagon Pioneer, turning into a wall it cannot turn against,
+    /// no longer stay stuck.
+    pub escape_persist: bool,
+    /// Head start, while fear wins, of the side of the map (the nodes turning
+    /// the same way) that the last winner was on, as a fraction of the mean
+    /// size of eq 9's conditioned input: a robot facing an obstacle keeps
+    /// turning one way instead of flipping between the map's two ends, and
+    /// none when nothing is near. 0: eq 10 as printed. Default 0.2
+    /// (docs/findings.md: 0.15-0.25 meet the bars; 0.3 circles the Khepera).
+    /// Dimensionless.
+    pub side_hysteresis: f64,
     /// a_w, slope of the map's sigmoid (eqs 6, 10).
     /// Dimensionless.
     pub a_w: f64,
@@ -294,6 +315,8 @@ impl Default for Params {
             sigma_desired: 2.0,
             conditioned_gain: 15.0,
             escape: true,
+            escape_persist: true,
+            side_hysteresis: 0.0,
             desired_in_approach: false,
             a_w: 0.5,
             w_m: 8.0,
@@ -331,6 +354,8 @@ impl Params {
             sigma_desired: 0.0,
             conditioned_gain: 1.0,
             escape: false,
+            escape_persist: false,
+            side_hysteresis: 0.0,
             desired_in_approach: false,
             a: 0.0,
             a_adapt: 0.0,
@@ -372,6 +397,12 @@ impl Params {
             self.conditioned_gain,
             self.conditioned_gain > 0.0,
             "must be > 0",
+        )?;
+        check(
+            "side_hysteresis",
+            self.side_hysteresis,
+            self.side_hysteresis >= 0.0,
+            "must be >= 0",
         )?;
         check("a_w", self.a_w, self.a_w > 0.0, "must be > 0")?;
         check("w_m", self.w_m, self.w_m > 0.0, "must be > 0")?;

@@ -54,6 +54,10 @@ pub struct State {
     pub last_collision: bool,
     /// J of the last step, for `Credit::Executed`.
     pub last_winner: Option<u32>,
+    /// Contact steps in a row the `escape_persist` escape has run (which
+    /// escape comes next).
+    #[serde(default)]
+    pub escape_steps: u32,
     /// The hunger cycle's dipoles.
     pub hunger: HungerCycle,
     /// Steps taken.
@@ -76,6 +80,7 @@ impl State {
             last_brightness: None,
             last_collision: false,
             last_winner: None,
+            escape_steps: 0,
             hunger: HungerCycle::new(&params.hunger),
             steps: 0,
         }

@@ -455,3 +455,125 @@ fn escape_leaves_an_untrained_robot_pushing_on_fig11_first_trial() {
     assert_eq!(c.diagnostics().winner_drive, Some(Drive::Fear));
     assert_eq!(cmd.omega, 0.0, "nothing learned: straight on, stuck");
 }
+
+/// A Khepera whose fear map was taught by hand: CS `cs` inhibits each node
+/// `j` by `inhibition[j]` (eq 7's weights, learning off from here).
+fn taught(params: Params, cs: usize, inhibition: [f64; 7]) -> Controller {
+    let (layout, wheels) = (SensorLayout::khepera(), Wheels::khepera());
+    let mut state = operant_core::State::new(&params, layout.len());
+    for (j, &z) in inhibition.iter().enumerate() {
+        state.zm_fear[(j, cs)] = z;
+    }
+    state.z_fear[cs] = 1.0;
+    let mut c = Controller::from_state(params, layout, wheels, state).unwrap();
+    c.set_learning(false);
+    c
+}
+
+/// Only CS 4 (right front) sees something: a wall at the right front.
+const WALL: [f64; 8] = [0.0, 0.0, 0.0, 0.0, 900.0, 0.0, 0.0, 0.0];
+
+#[test]
+fn a_lasting_contact_never_repeats_an_escape_that_failed_fig11_no_wedge() {
+    // Both ends of the map nearly tied (the boundary effect of eq 7's
+    // credit), the left side less inhibited overall (Fig 12's contrast).
+    let inhibition = [-0.10, -0.30, -0.35, -0.40, -0.20, -0.15, -0.11];
+    let mut c = taught(Params::default(), 4, inhibition);
+    settle(&mut c, WALL);
+    let nodes = c.params().nodes;
+    let mut seen = Vec::new();
+    for _ in 0..6 {
+        let cmd = c.step(&khepera_frame(WALL, true, 0.0)).unwrap();
+        let backing = cmd.wheel_left + cmd.wheel_right < 0.0;
+        seen.push((cmd.winner as usize, backing));
+    }
+    // The left side first (least summed inhibition), though node 0 alone
+    // is the least inhibited; its nodes in order, each forward then backing.
+    assert_eq!(
+        seen,
+        [
+            (6, false),
+            (6, true),
+            (5, false),
+            (5, true),
+            (4, false),
+            (4, true)
+        ],
+        "{seen:?}"
+    );
+    // Then the right side's, least inhibited first.
+    let cmd = c.step(&khepera_frame(WALL, true, 0.0)).unwrap();
+    assert_eq!(cmd.winner, 0);
+    assert!(cmd.winner as usize != nodes / 2);
+    // A free step ends the contact: the next one starts over.
+    c.step(&khepera_frame(WALL, false, 0.0)).unwrap();
+    let cmd = c.step(&khepera_frame(WALL, true, 0.0)).unwrap();
+    assert_eq!(
+        (cmd.winner, cmd.wheel_left + cmd.wheel_right < 0.0),
+        (6, false)
+    );
+}
+
+#[test]
+fn the_escape_as_it_was_repeats_one_command_against_a_lasting_contact() {
+    // The mechanism the diagnosis found (docs/findings.md): the same frame,
+    // the same command, for as long as the contact lasts.
+    let inhibition = [-0.10, -0.30, -0.35, -0.40, -0.20, -0.15, -0.11];
+    let mut c = taught(
+        Params {
+            escape_persist: false,
+            ..Params::default()
+        },
+        4,
+        inhibition,
+    );
+    settle(&mut c, WALL);
+    let first = c.step(&khepera_frame(WALL, true, 0.0)).unwrap();
+    assert_eq!(first.winner, 0, "the least-inhibited node alone");
+    for _ in 0..5 {
+        let cmd = c.step(&khepera_frame(WALL, true, 0.0)).unwrap();
+        assert_eq!(
+            (cmd.winner, cmd.wheel_left),
+            (first.winner, first.wheel_left)
+        );
+    }
+}
+
+#[test]
+fn side_hysteresis_keeps_a_robot_facing_a_wall_turning_one_way() {
+    // A wall straight ahead seen by the two front CSs, each leaning a little
+    // its own way (Fig 12): which end of the map is least inhibited follows
+    // the sensor noise, and eq 10 flips between them; with the head start
+    // the robot keeps the side it took.
+    let ahead = [0.0, 0.0, 600.0, 600.0, 0.0, 0.0, 0.0, 0.0];
+    let run = |h: f64| {
+        let params = Params {
+            side_hysteresis: h,
+            ..Params::default()
+        };
+        let (layout, wheels) = (SensorLayout::khepera(), Wheels::khepera());
+        let mut state = operant_core::State::new(&params, layout.len());
+        let lean = [-0.20, -0.5, -0.7, -0.8, -0.7, -0.5, -0.25];
+        for (cs, flip) in [(2, false), (3, true)] {
+            for j in 0..7 {
+                state.zm_fear[(j, cs)] = lean[if flip { 6 - j } else { j }];
+            }
+            state.z_fear[cs] = 1.0;
+        }
+        let mut c = Controller::from_state(params, layout, wheels, state).unwrap();
+        c.set_learning(false);
+        let mut noise = common::Xorshift(7);
+        let mut sides = Vec::new();
+        for _ in 0..40 {
+            let mut p = ahead;
+            p[2] += 60.0 * (noise.next_f64() - 0.5);
+            p[3] += 60.0 * (noise.next_f64() - 0.5);
+            let cmd = c.step(&khepera_frame(p, false, 0.0)).unwrap();
+            sides.push(cmd.omega.signum());
+        }
+        sides.windows(2).filter(|w| w[0] != w[1]).count()
+    };
+    let (flat, held) = (run(0.0), run(0.2));
+    assert!(flat >= 5, "eq 10 alone flips on noise: {flat}");
+    assert_eq!(held, 0, "with the head start: {held} flips");
+}

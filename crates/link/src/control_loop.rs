@@ -236,7 +236,9 @@ pub fn run(robot: &mut dyn Robot, args: &LinkArgs, d: &Defaults, signals: &Signa
     let cause = match (behaviour, brain) {
         (Ok(b), Ok(mut brain)) => {
             let c = cycles(robot, &mut brain, b, args, d, signals, &mut s);
+            // With learning off the file is an evaluation's input, left as it was.
             if let Some(w) = &args.weights
+                && args.learn
                 && let Some(snap) = brain.snapshot()
                 && let Err(e) = operant_store::save(w, &snap)
             {
@@ -416,6 +418,7 @@ fn cycles(
             break Cause::Error(e);
         }
         if args.save_every > 0.0
+            && args.learn
             && last_save.elapsed().as_secs_f64() >= args.save_every
             && let (Some(w), Some(snap)) = (&args.weights, brain.snapshot())
         {

@@ -26,7 +26,8 @@ pub struct LinkArgs {
     #[arg(long)]
     pub params: Option<PathBuf>,
     /// Learned state: loaded at start when the file exists, saved atomically
-    /// on exit and every --save-every seconds (the CLI's and zenoh's format).
+    /// on exit and every --save-every seconds while learning is on (the CLI's
+    /// and zenoh's format); with --learn off it is left byte for byte as it was.
     #[arg(long)]
     pub weights: Option<PathBuf>,
     /// Seconds between saves of --weights (0: on exit only).

@@ -183,25 +183,48 @@ fn weights_are_saved_on_exit_and_loaded_at_start_and_a_bad_file_is_refused() {
         first.state.zm_fear.iter().any(|&z| z != 0.0),
         "learned something"
     );
-    // Learning off: the loaded state comes back unchanged (but for its step count).
-    let mut r = Scripted::default();
+    // Learning off, touching the wall, with a save due on every cycle: an
+    // evaluation leaves the weights file byte for byte as it was (trace,
+    // step count and all: issue 37's `wander --learn off` rewrote it).
+    let bytes = std::fs::read(&w).unwrap();
+    let mut r = Scripted {
+        hit_every: 5,
+        ..Scripted::default()
+    };
     let s = run(
         &mut r,
         &args(&[
             "--free-run",
             "--steps",
-            "10",
+            "40",
             "--weights",
             ws,
             "--learn",
             "off",
+            "--save-every",
+            "0.000001",
         ]),
         &D,
         &Signals::none(),
     );
     assert_eq!(s.exit_code, 0);
+    assert!(s.collision_events > 0, "{s:?}");
+    assert_eq!(
+        std::fs::read(&w).unwrap(),
+        bytes,
+        "--learn off rewrote --weights"
+    );
     let second = operant_store::load(&w).unwrap();
     assert_eq!(second.state.zm_fear, first.state.zm_fear);
+    // Learning on again: the same file is saved (a save due every cycle).
+    let mut r = Scripted::default();
+    run(
+        &mut r,
+        &args(&["--free-run", "--steps", "5", "--weights", ws]),
+        &D,
+        &Signals::none(),
+    );
+    assert_ne!(std::fs::read(&w).unwrap(), bytes, "learning on saves");
     // Collisions with learning off are counted as events, not as learned from.
     let mut r = Scripted {
         hit_every: 7,

@@ -107,6 +107,33 @@ fn main() {
             .collect();
         println!("at {k}: {}", at.join(" "));
     }
+    if std::env::var("CHECK").is_ok() {
+        // Issue bars at every checkpoint from 50: trials at most 25, the
+        // worst, the median, and the median ratio of cells to the avoider's.
+        for k in (50..=80).step_by(5) {
+            let at: Vec<learning_curve::Eval> = c
+                .trials
+                .iter()
+                .filter_map(|t| t.get(k / cfg.eval_every).copied())
+                .collect();
+            let mut cs: Vec<f64> = at.iter().map(|e| e.collision_steps as f64).collect();
+            cs.sort_by(f64::total_cmp);
+            let mut r: Vec<f64> = at
+                .iter()
+                .map(|e| e.cells as f64 / e.avoider_cells.max(1) as f64)
+                .collect();
+            r.sort_by(f64::total_cmp);
+            let ok = cs.iter().filter(|&&v| v <= 25.0).count();
+            print!(
+                "{k}: {ok}/{} max {} med {} cov {:.2} | ",
+                cs.len(),
+                cs[cs.len() - 1],
+                learning_curve::median(&cs),
+                learning_curve::median(&r)
+            );
+        }
+        println!();
+    }
     if std::env::var("SUMMARY").is_ok() {
         let at = |k: usize| -> Vec<usize> {
             c.trials

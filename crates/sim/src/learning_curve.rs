@@ -45,6 +45,10 @@ pub struct Config {
     /// Keep the controller after this many training collisions
     /// (`Trial::kept`, Fig 13's robot); 0 keeps none.
     pub keep_at: usize,
+    /// Keep the controller of every evaluation (`Trial::checkpoints`), for
+    /// `diagnose`.
+    #[serde(skip)]
+    pub keep_checkpoints: bool,
 }
 
 impl Config {
@@ -75,6 +79,7 @@ impl Default for Config {
             protocol: Order::Brief,
             manoeuvre: Manoeuvre::Sensed,
             keep_at: 60,
+            keep_checkpoints: false,
         }
     }
 }
@@ -87,6 +92,9 @@ pub struct Eval {
     /// Distinct cells, one robot diameter square, the robot's centre visited:
     /// a robot that avoids by spinning in place scores 1 or 2.
     pub cells: usize,
+    /// Cells the Braitenberg avoider (`braitenberg::evaluate`) visits from
+    /// the same start in the same number of steps (0 where not measured).
+    pub avoider_cells: usize,
 }
 
 /// One point of the curve over all trials.
@@ -133,6 +141,9 @@ pub struct Trial {
     /// The controller after `Config::keep_at` training collisions (Fig 13's
     /// robot), if training got there.
     pub kept: Option<Controller>,
+    /// With `Config::keep_checkpoints`, the controller each evaluation of
+    /// `evals` ran (the same index); empty otherwise.
+    pub checkpoints: Vec<Controller>,
 }
 
 /// Fig 11's and Fig 13's counts as a run goes: collision steps, and the
@@ -170,6 +181,7 @@ impl Tally {
         Eval {
             collision_steps: self.collision_steps,
             cells: self.cells.len(),
+            avoider_cells: 0,
         }
     }
 }
@@ -228,7 +240,17 @@ pub fn trial(params: &Params, body: &Body, scenario: &Scenario, cfg: &Config, se
     let mut ctl = Controller::new(params.clone(), layout, wheels).expect("valid params");
     let mut world = World::new(body.clone(), scenario, seed);
     let eval_seed = |k: usize| eval_seed(seed, k);
-    let mut evals = vec![evaluate(&ctl, body, scenario, cfg.eval_steps, eval_seed(0))];
+    // Each evaluation beside the Braitenberg avoider's cells from the same start.
+    let checkpoint = |ctl: &Controller, k: usize| Eval {
+        avoider_cells: crate::braitenberg::evaluate(body, scenario, cfg.eval_steps, eval_seed(k))
+            .cells,
+        ..evaluate(ctl, body, scenario, cfg.eval_steps, eval_seed(k))
+    };
+    let mut evals = vec![checkpoint(&ctl, 0)];
+    let mut checkpoints = Vec::new();
+    if cfg.keep_checkpoints {
+        checkpoints.push(ctl.clone());
+    }
     let time_limit = match cfg.node_time_limit {
         0 => node_time_limit(body),
         n => n,
@@ -254,13 +276,10 @@ pub fn trial(params: &Params, body: &Body, scenario: &Scenario, cfg: &Config, se
                 kept = Some(ctl.clone());
             }
             if collisions.is_multiple_of(cfg.eval_every) {
-                evals.push(evaluate(
-                    &ctl,
-                    body,
-                    scenario,
-                    cfg.eval_steps,
-                    eval_seed(collisions),
-                ));
+                evals.push(checkpoint(&ctl, collisions));
+                if cfg.keep_checkpoints {
+                    checkpoints.push(ctl.clone());
+                }
             }
         }
     }
@@ -270,6 +289,7 @@ pub fn trial(params: &Params, body: &Body, scenario: &Scenario, cfg: &Config, se
         stalled: collisions < cfg.max_collisions,
         counts: explorer.trainer.counts(),
         kept,
+        checkpoints,
     }
 }
 

@@ -15,6 +15,7 @@
 pub mod approach;
 pub mod body;
 pub mod braitenberg;
+pub mod diagnose;
 pub mod fig12;
 pub mod geometry;
 pub mod hunger;
