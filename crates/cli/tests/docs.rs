@@ -13,10 +13,15 @@ fn root() -> PathBuf {
 
 fn documents() -> Vec<PathBuf> {
     let r = root();
-    let mut v: Vec<PathBuf> = ["README.md", "BENCHMARKS.md", "RELIABILITY.md"]
-        .iter()
-        .map(|f| r.join(f))
-        .collect();
+    let mut v: Vec<PathBuf> = [
+        "README.md",
+        "BENCHMARKS.md",
+        "RELIABILITY.md",
+        "CHANGELOG.md",
+    ]
+    .iter()
+    .map(|f| r.join(f))
+    .collect();
     for e in std::fs::read_dir(r.join("docs")).expect("docs/") {
         let p = e.expect("entry").path();
         if p.extension().is_some_and(|x| x == "md") {
@@ -97,7 +102,7 @@ fn every_relative_link_resolves_to_a_file_and_a_heading() {
     let docs = documents();
     assert!(
         docs.len() >= 10,
-        "README, BENCHMARKS, RELIABILITY and docs/ ({})",
+        "README, BENCHMARKS, RELIABILITY, CHANGELOG and docs/ ({})",
         docs.len()
     );
     for d in &docs {

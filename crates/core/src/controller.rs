@@ -414,7 +414,8 @@ impl Controller {
                 let n = st.lead_count.min(LEAD_MEAN) as f64;
                 st.lead_level = (st.lead_level + (st.lead - st.lead_level) / n).min(1.0);
             }
-            if !frame.collision {
+            // The trace serves only `a_adapt`'s learning: learning off leaves it.
+            if !frame.collision && self.learning {
                 // The inputs are clamped to 0..1 (no NaN): a plain compare.
                 let near = self.input[..np]
                     .iter()

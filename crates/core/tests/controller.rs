@@ -577,3 +577,34 @@ fn side_hysteresis_keeps_a_robot_facing_a_wall_turning_one_way() {
     assert!(flat >= 5, "eq 10 alone flips on noise: {flat}");
     assert_eq!(held, 0, "with the head start: {held} flips");
 }
+
+#[test]
+fn learning_off_leaves_everything_learning_owns() {
+    // Train a little, then evaluate with collisions: the weights of both
+    // drives, both maps, and `a_adapt`'s trace and level stay bit for bit.
+    let mut c = khepera(Params::default());
+    punish(&mut c, RIGHT, 1, 3);
+    let before = c.state().clone();
+    c.set_learning(false);
+    for t in 0..200 {
+        let prox = if t % 7 == 0 { RIGHT } else { LEFT };
+        c.step(&khepera_frame(prox, t % 5 == 0, 0.3)).unwrap();
+    }
+    let after = c.state();
+    assert_eq!(after.z_fear, before.z_fear);
+    assert_eq!(after.z_pleasure, before.z_pleasure);
+    assert_eq!(after.zm_fear, before.zm_fear);
+    assert_eq!(after.zm_pleasure, before.zm_pleasure);
+    assert_eq!(
+        (
+            after.lead.to_bits(),
+            after.lead_level.to_bits(),
+            after.lead_count
+        ),
+        (
+            before.lead.to_bits(),
+            before.lead_level.to_bits(),
+            before.lead_count
+        )
+    );
+}

@@ -70,18 +70,39 @@ pub fn run(ctx: &Ctx, robot: Robot) -> Report {
         by.map_or("never".into(), |b| b.to_string()),
         by.is_some_and(|b| b <= limit),
     ));
-    if robot == Robot::Khepera {
-        let max80 = pts
-            .iter()
-            .find(|p| p.training_collisions == 80)
-            .map(|p| p.max);
-        claims.push(Claim::bar(
-            "worst trial at 80 training collisions, steps per 500",
-            "virtually no collisions",
-            max80.map_or("not reached".into(), |m| m.to_string()),
-            max80.is_some_and(|m| m <= 25),
-        ));
-    }
+    // Fig 11 plots the best and the worst of five trials: its claim is the
+    // worst curve, at every checkpoint from `limit` training collisions on.
+    let from: Vec<&Point> = pts
+        .iter()
+        .filter(|p| p.training_collisions >= limit)
+        .collect();
+    let list = |v: Vec<String>| {
+        if v.is_empty() {
+            "not reached".to_string()
+        } else {
+            v.join(", ")
+        }
+    };
+    claims.push(Claim::bar(
+        &format!("worst trial at every checkpoint from {limit} training collisions, steps per 500"),
+        "virtually no collisions (Fig 11's Max curve)",
+        list(
+            from.iter()
+                .map(|p| format!("{}: {}", p.training_collisions, p.max))
+                .collect(),
+        ),
+        !from.is_empty() && from.iter().all(|p| p.max <= 25),
+    ));
+    claims.push(Claim::bar(
+        &format!("median at every checkpoint from {limit} training collisions, steps per 500"),
+        "virtually no collisions",
+        list(
+            from.iter()
+                .map(|p| format!("{}: {}", p.training_collisions, p.median))
+                .collect(),
+        ),
+        !from.is_empty() && from.iter().all(|p| p.median <= 10.0),
+    ));
     let cells0 = pts.first().map_or(0.0, |p| p.cells);
     // The reference drives from the same starts as the trained robots' last
     // evaluation.
@@ -173,6 +194,19 @@ pub fn run(ctx: &Ctx, robot: Robot) -> Report {
             p.n.to_string(),
         ]
     });
+    // One row per trial and checkpoint, beside the avoider's cells from the same start.
+    let per_trial = curve.trials.iter().enumerate().flat_map(|(t, evals)| {
+        evals.iter().enumerate().map(move |(k, e)| {
+            vec![
+                (t + 1).to_string(),
+                (cfg.seed + t as u64).to_string(),
+                (k * cfg.eval_every).to_string(),
+                e.collision_steps.to_string(),
+                e.cells.to_string(),
+                e.avoider_cells.to_string(),
+            ]
+        })
+    });
     Report {
         title: format!("Learning curve, {} (Fig 11)", body.name),
         json: serde_json::json!({
@@ -185,20 +219,36 @@ pub fn run(ctx: &Ctx, robot: Robot) -> Report {
             "points": curve.points,
             "trials": curve.trials,
         }),
-        data: vec![(
-            format!("{name}.csv"),
-            csv(
-                &[
-                    "training_collisions",
-                    "median",
-                    "min",
-                    "max",
-                    "cells",
-                    "trials",
-                ],
-                rows,
+        data: vec![
+            (
+                format!("{name}.csv"),
+                csv(
+                    &[
+                        "training_collisions",
+                        "median",
+                        "min",
+                        "max",
+                        "cells",
+                        "trials",
+                    ],
+                    rows,
+                ),
             ),
-        )],
+            (
+                format!("{name}_trials.csv"),
+                csv(
+                    &[
+                        "trial",
+                        "seed",
+                        "training_collisions",
+                        "collision_steps",
+                        "cells",
+                        "avoider_cells",
+                    ],
+                    per_trial,
+                ),
+            ),
+        ],
         plots: vec![Plot {
             stem: name.clone(),
             figure: Figure::Lines {
