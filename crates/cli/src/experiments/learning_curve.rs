@@ -76,32 +76,35 @@ pub fn run(ctx: &Ctx, robot: Robot) -> Report {
         .iter()
         .filter(|p| p.training_collisions >= limit)
         .collect();
-    let list = |v: Vec<String>| {
-        if v.is_empty() {
-            "not reached".to_string()
-        } else {
-            v.join(", ")
-        }
+    // One claim per statistic: its value at each of those checkpoints, and
+    // the bar met at every one.
+    let every = |stat: &str, paper: &str, value: &dyn Fn(&Point) -> f64, bar: f64| {
+        let ours: Vec<String> = from
+            .iter()
+            .map(|p| format!("{}: {}", p.training_collisions, value(p)))
+            .collect();
+        Claim::bar(
+            &format!("{stat} at every checkpoint from {limit} training collisions, steps per 500"),
+            paper,
+            if ours.is_empty() {
+                "not reached".into()
+            } else {
+                ours.join(", ")
+            },
+            !from.is_empty() && from.iter().all(|p| value(p) <= bar),
+        )
     };
-    claims.push(Claim::bar(
-        &format!("worst trial at every checkpoint from {limit} training collisions, steps per 500"),
+    claims.push(every(
+        "worst trial",
         "virtually no collisions (Fig 11's Max curve)",
-        list(
-            from.iter()
-                .map(|p| format!("{}: {}", p.training_collisions, p.max))
-                .collect(),
-        ),
-        !from.is_empty() && from.iter().all(|p| p.max <= 25),
+        &|p| p.max as f64,
+        25.0,
     ));
-    claims.push(Claim::bar(
-        &format!("median at every checkpoint from {limit} training collisions, steps per 500"),
+    claims.push(every(
+        "median",
         "virtually no collisions",
-        list(
-            from.iter()
-                .map(|p| format!("{}: {}", p.training_collisions, p.median))
-                .collect(),
-        ),
-        !from.is_empty() && from.iter().all(|p| p.median <= 10.0),
+        &|p| p.median,
+        10.0,
     ));
     let cells0 = pts.first().map_or(0.0, |p| p.cells);
     // The reference drives from the same starts as the trained robots' last
