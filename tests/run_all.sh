@@ -49,18 +49,31 @@ cargo test --workspace --quiet
 # Python tests against independent peers (fmpy, eclipse-zenoh, pymavlink,
 # python-can, cantools): a venv under the repo with the pinned packages.
 # zenohd itself from crates.io at the zenoh version operant pins, with its
-# storage manager plugin, unoptimised (about 3 minutes on two cores): the
-# storage tests then run on zenohd routers as well as on `store
-# --storage-manager`. OPERANT_ZENOHD=PATH uses a zenohd of your own;
-# OPERANT_BUILD_ZENOHD=0 skips those variants (they are reported as skipped).
+# storage manager plugin, unoptimised (about 3 to 7 minutes on two cores),
+# built once per machine into a cache outside the clone
+# (OPERANT_CACHE, by default ~/.cache/operant, as zenohd-VERSION-dev) and
+# reused by every clone: the storage tests then run on zenohd routers as
+# well as on `store --storage-manager`. OPERANT_ZENOHD=PATH uses a zenohd of
+# your own; OPERANT_BUILD_ZENOHD=0 skips those variants (they are reported
+# as skipped).
 if [ "${OPERANT_BUILD_ZENOHD:-1}" = 1 ] && [ -z "${OPERANT_ZENOHD:-}" ]; then
-  log "zenohd and its storage manager plugin (target/zenohd)"
-  # Its build tree (1.3 GB) goes once the two files are out of it.
-  if [ ! -x target/zenohd/zenohd ]; then
-    CARGO_TARGET_DIR="$PWD/target/zenohd-build" bash crates/zenoh_bridge/config/build-zenohd.sh target/zenohd dev
-    rm -rf target/zenohd-build
+  zv=$(sed -n 's/^version=//p' crates/zenoh_bridge/config/build-zenohd.sh)
+  cache="${OPERANT_CACHE:-${XDG_CACHE_HOME:-$HOME/.cache}/operant}/zenohd-$zv-dev"
+  if [ -x "$cache/zenohd" ] && [ -f "$cache/libzenoh_plugin_storage_manager.so" ]; then
+    log "zenohd $zv and its storage manager plugin, cached in $cache"
+  else
+    log "zenohd $zv and its storage manager plugin, built into $cache"
+    # Built beside the cache and moved in whole, so an interrupted build
+    # never leaves a half-written cache; its build tree (1.3 GB) goes after.
+    tmp="$cache.part.$$"
+    rm -rf "$tmp"
+    CARGO_TARGET_DIR="$tmp/build" bash crates/zenoh_bridge/config/build-zenohd.sh "$tmp/bin" dev
+    rm -rf "$tmp/build" "$cache"
+    mkdir -p "$(dirname "$cache")"
+    mv "$tmp/bin" "$cache"
+    rm -rf "$tmp"
   fi
-  export OPERANT_ZENOHD="$PWD/target/zenohd/zenohd"
+  export OPERANT_ZENOHD="$cache/zenohd"
 fi
 
 if ls tests/python/test_*.py >/dev/null 2>&1; then
