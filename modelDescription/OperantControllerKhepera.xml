@@ -1,5 +1,5 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="2.0" modelName="OperantControllerKhepera" guid="{e58e76d1-1d47-558a-f4b2-3a6cab110a5d}" description="Chang &amp; Gaudiano&apos;s conditioning network (eqs 1-11, fear and pleasure drives, hunger cycle): one cycle per doStep" generationTool="operant-fmu 0.1.0" variableNamingConvention="structured" numberOfEventIndicators="0">
+<fmiModelDescription fmiVersion="2.0" modelName="OperantControllerKhepera" guid="{6841be6b-b8de-d3c6-228c-6488b57437bb}" description="Chang &amp; Gaudiano&apos;s conditioning network (eqs 1-11, fear and pleasure drives, hunger cycle): one cycle per doStep" generationTool="operant-fmu 0.1.0" variableNamingConvention="structured" numberOfEventIndicators="0">
   <CoSimulation modelIdentifier="OperantControllerKhepera" canHandleVariableCommunicationStepSize="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" canNotUseMemoryManagementFunctions="true" canBeInstantiatedOnlyOncePerProcess="false" providesDirectionalDerivative="false"/>
   <UnitDefinitions>
     <Unit name="1/s"/>
@@ -106,7 +106,7 @@
     <ScalarVariable name="reward_threshold" valueReference="29" causality="parameter" variability="fixed" description="Reward UCS: a rise of summed normalised light input above this in one step. Dimensionless.">
       <Real start="0.02"/>
     </ScalarVariable>
-    <ScalarVariable name="side_hysteresis" valueReference="30" causality="parameter" variability="fixed" description="Head start, while fear wins, of the side of the map (the nodes turning the same way) that the last winner was on, as a fraction of the mean size of eq 9&apos;s conditioned input: a robot facing an obstacle keeps turning one way instead of flipping between the map&apos;s two ends, and none when nothing is near. 0: eq 10 as printed. Default 0.2 (docs/findings.md: 0.15-0.25 meet the bars; 0.3 circles the Khepera). Dimensionless.">
+    <ScalarVariable name="side_hysteresis" valueReference="30" causality="parameter" variability="fixed" description="Head start, while fear wins, of the side of the map (the nodes turning the same way) that the last winner was on, as a fraction of the mean size of eq 9&apos;s conditioned input: a robot facing an obstacle keeps turning one way instead of flipping between the map&apos;s two ends, and none when nothing is near. 0 (the default): eq 10 as printed. At 0.2 the Pioneer meets Fig 11&apos;s 20-trial count, but Fig 13&apos;s Khepera covers 0.64 of the avoider&apos;s cells and section 5&apos;s goals fall to 13 of 20 (docs/findings.md). Dimensionless.">
       <Real start="0.0"/>
     </ScalarVariable>
     <ScalarVariable name="sigma" valueReference="31" causality="parameter" variability="fixed" description="sigma of the map&apos;s Gaussian (eq 8), in nodes. Prototype: 20, broad against the node spacing, so that the learned inhibition picks the node. Dimensionless (node spacings).">

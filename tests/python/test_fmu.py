@@ -192,6 +192,38 @@ def test_fig11_through_the_fmu_pair_with_train_is_the_simulators_run_bit_for_bit
     assert json.dumps(snapshot, sort_keys=True) == json.dumps(sim_state, sort_keys=True)
 
 
+# What learning owns in the controller's state: both drives' CS weights
+# (eq 5), both maps (eqs 7, 11) and `a_adapt`'s trace and level.
+LEARNED = ["z_fear", "z_pleasure", "zm_fear", "zm_pleasure", "lead", "lead_level", "lead_count"]
+
+
+def test_learning_off_leaves_what_learning_owns_through_collisions(dist):
+    """Trained to 10 collisions through `train`, then 400 steps with the
+    parameter `learning` off, `train` off and collisions: every learned
+    field of the FMU's state is as it was, bit for bit (JSON floats are
+    exact), while the controller did run."""
+    ctl = Slave(dist / KHEPERA_CTL, name="controller", start={"training.seed": 4}).init()
+    arena = Slave(dist / KHEPERA_ARENA, name="arena", start={"seed": 4}).init()
+    _train_to(ctl, arena, 10)
+    before = _controller_snapshot(ctl)["state"]
+    assert before["lead_count"] > 0, "training learned from collisions"
+    ctl.set("learning", False)
+    ctl.set("train", False)
+    ctl.set("explore_node", -1)
+    hits = 0
+    for _ in range(400):
+        _sense(arena, ctl)
+        _act(ctl, arena)
+        hits += arena.get("collision")
+    after = _controller_snapshot(ctl)["state"]
+    ctl.close()
+    arena.close()
+    assert hits > 0, "the evaluation touched nothing: it tests nothing"
+    assert after["steps"] > before["steps"] + 399
+    for key in LEARNED:
+        assert json.dumps(after[key]) == json.dumps(before[key]), key
+
+
 def test_train_refuses_explore_node_and_bad_settings_with_a_message(dist):
     log = []
     s = Slave(dist / KHEPERA_CTL, name="train-bad", log=log).init()

@@ -195,9 +195,10 @@ pub struct Params {
     /// the same way) that the last winner was on, as a fraction of the mean
     /// size of eq 9's conditioned input: a robot facing an obstacle keeps
     /// turning one way instead of flipping between the map's two ends, and
-    /// none when nothing is near. 0: eq 10 as printed. Default 0.2
-    /// (docs/findings.md: 0.15-0.25 meet the bars; 0.3 circles the Khepera).
-    /// Dimensionless.
+    /// none when nothing is near. 0 (the default): eq 10 as printed. At 0.2
+    /// the Pioneer meets Fig 11's 20-trial count, but Fig 13's Khepera covers
+    /// 0.64 of the avoider's cells and section 5's goals fall to 13 of 20
+    /// (docs/findings.md). Dimensionless.
     pub side_hysteresis: f64,
     /// a_w, slope of the map's sigmoid (eqs 6, 10).
     /// Dimensionless.

@@ -152,6 +152,53 @@ fn control_learning_off_leaves_weights_and_save_load_round_trips() {
     let _ = std::fs::remove_dir_all(&dir);
 }
 
+/// What learning owns in a controller's state: both drives' CS weights
+/// (eq 5), both maps (eqs 7, 11) and `a_adapt`'s trace and level.
+fn learned(st: &operant_core::State) -> impl PartialEq + std::fmt::Debug {
+    (
+        st.z_fear.clone(),
+        st.z_pleasure.clone(),
+        st.zm_fear.clone(),
+        st.zm_pleasure.clone(),
+        st.lead.to_bits(),
+        st.lead_level.to_bits(),
+        st.lead_count,
+    )
+}
+
+#[test]
+fn learning_off_leaves_every_learned_weight_through_collisions_and_saves() {
+    let dir = tmp("learn-off");
+    let config = || Config {
+        state_dir: Some(dir.clone()),
+        ..Config::default()
+    };
+    let mut s = Service::new(config());
+    let trained = teach(&mut s, "r", 0.0);
+    assert!(trained.lead_count > 0, "collisions were learned from");
+    s.control("r", "learn_off").unwrap();
+    // Collision onsets, near readings and silences: every kind of frame
+    // that would teach a learning controller.
+    for k in 0..60 {
+        s.on_sense("r", &frame(41 + k, k % 3 == 0), 1.0 + 0.01 * k as f64);
+    }
+    assert_eq!(learned(s.robots["r"].ctl.state()), learned(&trained));
+    // What the service writes (`<dir>/<robot>.json`, a controller
+    // snapshot), by the control `save` and by its periodic saves.
+    let on_disk = || {
+        let text = std::fs::read_to_string(dir.join("r.json")).unwrap();
+        serde_json::from_str::<operant_core::Snapshot>(&text)
+            .unwrap()
+            .state
+    };
+    s.control("r", "save").unwrap();
+    assert_eq!(learned(&on_disk()), learned(&trained));
+    s.on_sense("r", &frame(200, true), 2.0);
+    s.save_all(std::time::Duration::from_secs(5)).unwrap();
+    assert_eq!(learned(&on_disk()), learned(&trained));
+    let _ = std::fs::remove_dir_all(&dir);
+}
+
 #[test]
 fn cbor_frames_are_understood_and_the_robot_is_answered_in_cbor() {
     let mut s = Service::new(Config::default());
