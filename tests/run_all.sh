@@ -58,7 +58,7 @@ cargo test --workspace --quiet
 # as skipped).
 if [ "${OPERANT_BUILD_ZENOHD:-1}" = 1 ] && [ -z "${OPERANT_ZENOHD:-}" ]; then
   zv=$(sed -n 's/^version=//p' crates/zenoh_bridge/config/build-zenohd.sh)
-  cache="${OPERANT_CACHE:-${XDG_CACHE_HOME:-$HOME/.cache}/operant}/zenohd-$zv-dev"
+  cache="${OPERANT_CACHE:-${XDG_CACHE_HOME:-${HOME:-/tmp}/.cache}/operant}/zenohd-$zv-dev"
   if [ -x "$cache/zenohd" ] && [ -f "$cache/libzenoh_plugin_storage_manager.so" ]; then
     log "zenohd $zv and its storage manager plugin, cached in $cache"
   else
