@@ -9,7 +9,7 @@
 //! manoeuvre on contact, against the Braitenberg avoider), `AT=K` (each
 //! trial's collision steps at K training collisions), `LEVEL` (the median
 //! learned `a_adapt` level over trials).
-use operant_sim::{Body, Scenario, fig12, learning_curve};
+use operant_sim::{fig12, learning_curve};
 fn main() {
     let robot = std::env::args().nth(1).unwrap_or_else(|| "khepera".into());
     let trials = std::env::args()
@@ -20,14 +20,7 @@ fn main() {
         .nth(3)
         .map(|s| toml::from_str(&s).expect("params TOML"))
         .unwrap_or_default();
-    let (body, sc) = match robot.as_str() {
-        "pioneer" => (Body::pioneer(), Scenario::builtin("pioneer_lab").unwrap()),
-        "epuck" => (Body::epuck(), Scenario::builtin("epuck_boxes").unwrap()),
-        _ => (
-            Body::khepera(),
-            Scenario::builtin("khepera_cluttered").unwrap(),
-        ),
-    };
+    let (body, sc) = learning_curve::robot(&robot).expect("the robot: khepera, pioneer or epuck");
     let body = if std::env::var("ALL").is_ok() {
         body.all_sensors()
     } else {

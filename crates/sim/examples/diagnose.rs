@@ -6,7 +6,7 @@
 //! nodes won, the fear drive, the conditioned input per node, how far the
 //! robot got, and the map weights' change since the checkpoint before.
 use operant_sim::diagnose::{self, Kind};
-use operant_sim::{Body, Scenario, learning_curve};
+use operant_sim::learning_curve;
 
 fn env(name: &str, default: u64) -> u64 {
     std::env::var(name)
@@ -23,14 +23,7 @@ fn main() {
         .get(3)
         .map(|s| toml::from_str(s).expect("params TOML"))
         .unwrap_or_default();
-    let (body, sc) = match robot {
-        "pioneer" => (Body::pioneer(), Scenario::builtin("pioneer_lab").unwrap()),
-        "epuck" => (Body::epuck(), Scenario::builtin("epuck_boxes").unwrap()),
-        _ => (
-            Body::khepera(),
-            Scenario::builtin("khepera_cluttered").unwrap(),
-        ),
-    };
+    let (body, sc) = learning_curve::robot(robot).expect("the robot: khepera, pioneer or epuck");
     let body = body.proximity_only();
     let cfg = learning_curve::Config {
         trials,

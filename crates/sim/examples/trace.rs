@@ -7,7 +7,7 @@
 //! CSs' x and the raw ranges; first the fear population's learned columns
 //! (zm, one line per CS) and the drive weights z.
 use operant_sim::training::Driver;
-use operant_sim::{Body, Scenario, World, learning_curve};
+use operant_sim::{World, learning_curve};
 
 fn main() {
     let a: Vec<String> = std::env::args().collect();
@@ -19,14 +19,7 @@ fn main() {
         .get(6)
         .map(|s| toml::from_str(s).expect("params TOML"))
         .unwrap_or_default();
-    let (body, sc) = match robot {
-        "pioneer" => (Body::pioneer(), Scenario::builtin("pioneer_lab").unwrap()),
-        "epuck" => (Body::epuck(), Scenario::builtin("epuck_boxes").unwrap()),
-        _ => (
-            Body::khepera(),
-            Scenario::builtin("khepera_cluttered").unwrap(),
-        ),
-    };
+    let (body, sc) = learning_curve::robot(robot).expect("the robot: khepera, pioneer or epuck");
     let body = body.proximity_only();
     let cfg = learning_curve::Config {
         trials: 1,

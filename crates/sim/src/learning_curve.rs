@@ -186,6 +186,18 @@ impl Tally {
     }
 }
 
+/// A built-in robot by name (`khepera`, `pioneer` or `epuck`) with the
+/// arena its Fig 11 runs in (all its sensors: callers pick the CSs).
+pub fn robot(name: &str) -> Option<(Body, Scenario)> {
+    let (body, arena) = match name {
+        "khepera" => (Body::khepera(), "khepera_cluttered"),
+        "pioneer" => (Body::pioneer(), "pioneer_lab"),
+        "epuck" => (Body::epuck(), "epuck_boxes"),
+        _ => return None,
+    };
+    Some((body, Scenario::builtin(arena)?))
+}
+
 /// Run `ctl` with learning off for `steps` steps from a random start (no target).
 pub fn evaluate(
     ctl: &Controller,

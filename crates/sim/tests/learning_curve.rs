@@ -7,25 +7,22 @@ use operant_sim::diagnose::{self, Kind};
 use operant_sim::learning_curve::{self, Config, Curve};
 use operant_sim::{Body, Scenario};
 
+/// A built-in robot with its proximity CSs, in its Fig 11 arena.
+fn setup(name: &str) -> (Body, Scenario) {
+    let (body, sc) = learning_curve::robot(name).unwrap();
+    (body.proximity_only(), sc)
+}
+
 fn khepera() -> (Body, Scenario) {
-    (
-        Body::khepera().proximity_only(),
-        Scenario::builtin("khepera_cluttered").unwrap(),
-    )
+    setup("khepera")
 }
 
 fn pioneer() -> (Body, Scenario) {
-    (
-        Body::pioneer().proximity_only(),
-        Scenario::builtin("pioneer_lab").unwrap(),
-    )
+    setup("pioneer")
 }
 
 fn epuck() -> (Body, Scenario) {
-    (
-        Body::epuck().proximity_only(),
-        Scenario::builtin("epuck_boxes").unwrap(),
-    )
+    setup("epuck")
 }
 
 fn curve(params: &Params, (body, sc): &(Body, Scenario), trials: usize) -> Curve {
