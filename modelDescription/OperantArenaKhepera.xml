@@ -1,5 +1,5 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="2.0" modelName="OperantArenaKhepera" guid="{06be8425-03b2-4856-b80d-1c671dc1a539}" description="A differential-drive robot in a 2D arena (operant-sim): wheel speeds in, raw sensor readings, collision and pose out" generationTool="operant-fmu 0.1.0" variableNamingConvention="structured" numberOfEventIndicators="0">
+<fmiModelDescription fmiVersion="2.0" modelName="OperantArenaKhepera" guid="{963899f1-4388-a827-7418-a38e1a3f005c}" description="A differential-drive robot in a 2D arena (operant-sim): wheel speeds in, raw sensor readings, collision and pose out" generationTool="operant-fmu 0.2.0" variableNamingConvention="structured" numberOfEventIndicators="0">
   <CoSimulation modelIdentifier="OperantArenaKhepera" canHandleVariableCommunicationStepSize="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" canNotUseMemoryManagementFunctions="true" canBeInstantiatedOnlyOncePerProcess="false" providesDirectionalDerivative="false"/>
   <UnitDefinitions>
     <Unit name="m"/>

@@ -34,6 +34,19 @@ fi
 # disk (about 2 GB for this workspace).
 export CARGO_INCREMENTAL="${CARGO_INCREMENTAL:-0}"
 
+# What is built once per machine and reused by every clone lives outside the
+# clone: OPERANT_CACHE, by default ~/.cache/operant.
+cachedir="${OPERANT_CACHE:-${XDG_CACHE_HOME:-${HOME:-/tmp}/.cache}/operant}"
+
+# The third-party part of target/ (zenoh, tokio, mavlink... built, and
+# type-checked for clippy) is kept per machine in $cachedir/target-RUSTC and
+# copied into a fresh clone's empty target/, so a second clone compiles only
+# this workspace; saved again once the Rust suite has passed.
+# OPERANT_TARGET_CACHE=0 builds everything from scratch.
+if [ "${OPERANT_TARGET_CACHE:-1}" = 1 ]; then
+  bash tests/target_cache.sh restore "$cachedir"
+fi
+
 log "cargo fmt --check"
 cargo fmt --all -- --check
 
@@ -43,8 +56,22 @@ cargo clippy --workspace --all-targets --quiet -- -D warnings
 log "cargo xtask fmu (dist/*.fmu, loaded by the importer tests)"
 cargo xtask fmu
 
-log "cargo test --workspace"
-cargo test --workspace --quiet
+# cargo-nextest runs every test binary's tests side by side (one process a
+# test), so the long ones of different crates overlap; the doc tests, which
+# it does not run, then run on their own. Without it, cargo test.
+if cargo nextest --version >/dev/null 2>&1; then
+  log "cargo nextest run --workspace"
+  cargo nextest run --workspace --no-fail-fast --cargo-quiet
+  log "cargo test --workspace --doc"
+  cargo test --workspace --doc --quiet
+else
+  log "cargo test --workspace"
+  cargo test --workspace --quiet
+fi
+if [ "${OPERANT_TARGET_CACHE:-1}" = 1 ]; then
+  log "target cache"
+  bash tests/target_cache.sh save "$cachedir"
+fi
 
 # Python tests against independent peers (fmpy, eclipse-zenoh, pymavlink,
 # python-can, cantools): a venv under the repo with the pinned packages.
@@ -58,7 +85,7 @@ cargo test --workspace --quiet
 # as skipped).
 if [ "${OPERANT_BUILD_ZENOHD:-1}" = 1 ] && [ -z "${OPERANT_ZENOHD:-}" ]; then
   zv=$(sed -n 's/^version=//p' crates/zenoh_bridge/config/build-zenohd.sh)
-  cache="${OPERANT_CACHE:-${XDG_CACHE_HOME:-${HOME:-/tmp}/.cache}/operant}/zenohd-$zv-dev"
+  cache="$cachedir/zenohd-$zv-dev"
   if [ -x "$cache/zenohd" ] && [ -f "$cache/libzenoh_plugin_storage_manager.so" ]; then
     log "zenohd $zv and its storage manager plugin, cached in $cache"
   else
@@ -81,7 +108,7 @@ if ls tests/python/test_*.py >/dev/null 2>&1; then
   [ -x .venv/bin/python ] || python3 -m venv .venv
   .venv/bin/python -m pip install --quiet --disable-pip-version-check -r tests/requirements.txt
   log "pytest tests/python"
-  .venv/bin/python -m pytest -q tests/python
+  .venv/bin/python -m pytest -q --durations=25 tests/python
 fi
 
 # The Enki test bed: pyenki is built for Debian's python, so its venv is made
@@ -92,7 +119,7 @@ if ls tests/enki/test_*.py >/dev/null 2>&1; then
   .venv-enki/bin/python -m pip install --quiet --disable-pip-version-check \
     -c tests/requirements.txt pytest fmpy numpy eclipse-zenoh
   log "pytest tests/enki"
-  .venv-enki/bin/python -m pytest -q tests/enki
+  .venv-enki/bin/python -m pytest -q --durations=5 tests/enki
 fi
 
 log "all tests passed"

@@ -58,7 +58,7 @@ pub fn config(
 /// use it; measured against the explore order (each node on until the arena's
 /// diagonal is crossed, one way round the map) with the default Params over
 /// 20 trials, it alone gives Fig 12's pattern on the polygon Pioneer and a
-/// robot that wanders (BENCHMARKS.md, "One default").
+/// robot that wanders (docs/findings.md, "Earlier sweeps of the defaults").
 pub fn protocol(body: &Body, seed: u64) -> TrainingConfig {
     config(
         body,
