@@ -5,7 +5,7 @@
 # less this workspace's own packages, which every clone compiles itself.
 # Keyed by the rustc version; cargo's fingerprints decide what is fresh,
 # so an entry that does not match (other features, a changed Cargo.lock)
-# is simply compiled again. A cache over MAX_GB (12) is dropped and made
+# is simply compiled again. A cache over OPERANT_TARGET_CACHE_GB (12) is dropped and made
 # anew, so crates no longer in Cargo.lock do not pile up.
 # Usage: tests/target_cache.sh restore|save CACHE_DIR
 set -euo pipefail
