@@ -1,9 +1,14 @@
 """mavlink-link against an independent vehicle: pymavlink speaking for a
-kinematic rover with seven rangefinders in an arena (mav_rover.py). The
-heartbeat, the setpoint's frame, type mask, units and sign, learning to
-avoid obstacles through MAVLink (Fig 11's protocol), and the faults."""
+kinematic rover with seven rangefinders in an arena (mav_rover.py), which
+starts in MANUAL and disarmed as ArduPilot Rover does. The heartbeat, the
+setpoint's frame, type mask, units and sign, learning to avoid obstacles
+through MAVLink (Fig 11's protocol) with a vehicle whose speed lags the
+setpoint, the start's order and its refusals, the confirmed stop on every
+way out over UDP and TCP, and the faults."""
 
+import json
 import math
+import signal
 import socket
 import subprocess
 import time
@@ -11,8 +16,7 @@ import time
 import pytest
 
 from conftest import ROOT, cargo_bin, free_port
-from mav_rover import RANGES, Rover
-
+from mav_rover import RANGES, Arena, Rover
 
 
 def free_udp_port():
@@ -24,15 +28,29 @@ def link_exe():
     return cargo_bin("mavlink-link")
 
 
-def run(exe, seed, *args, rover_kw=None, timeout=300):
-    """One link run against a fresh rover: (rover, exit code, stderr)."""
-    port = free_udp_port()
-    cmd = [str(exe), f"udpin:127.0.0.1:{port}", "--ranges", RANGES, *args]
-    p = subprocess.Popen(cmd, stderr=subprocess.PIPE, text=True)
-    time.sleep(0.2)
-    rover = Rover(port, seed, **(rover_kw or {}))
-    rover.start()
+def run(exe, seed, *args, rover_kw=None, timeout=300, transport="udp", guided=True, ranges=RANGES, signal_after=None, sig=None):
+    """One link run against a fresh rover: (rover, exit code, stderr). With
+    `guided` the link sets GUIDED and arms (the rover obeys only then)."""
+    kw = dict(rover_kw or {})
+    control = ["--set-mode-guided", "--arm"] if guided else []
+    sensors = ["--ranges", ranges] if ranges else []
+    if transport == "tcp":
+        port = free_port()
+        rover = Rover(port, seed, transport="tcp", **kw)  # the server, listening first
+        rover.start()
+        address = f"tcpout:127.0.0.1:{port}"
+    else:
+        port = free_udp_port()
+        address = f"udpin:127.0.0.1:{port}"
+    p = subprocess.Popen([str(exe), address, *sensors, *control, *args], stderr=subprocess.PIPE, text=True)
+    if transport != "tcp":
+        time.sleep(0.2)
+        rover = Rover(port, seed, **kw)
+        rover.start()
     try:
+        if signal_after is not None:
+            time.sleep(signal_after)
+            p.send_signal(sig)
         _, err = p.communicate(timeout=timeout)
     finally:
         rover.stop()
@@ -42,7 +60,9 @@ def run(exe, seed, *args, rover_kw=None, timeout=300):
 def test_heartbeat_frame_type_mask_units_and_sign(link_exe):
     # A goal 1 m to the left: the first setpoints turn left (counter-clockwise,
     # a negative MAVLink yaw rate) at cruise speed.
-    rover, code, err = run(link_exe, 3, "goal", "0,1", "--learn", "off", "--steps", "40")
+    rover, code, err = run(
+        link_exe, 3, "goal", "0,1", "--learn", "off", "--steps", "40", guided=False, rover_kw={"strict": False}
+    )
     assert code == 0, err
     sp = rover.setpoints
     assert len(sp) >= 40
@@ -60,7 +80,8 @@ def test_heartbeat_frame_type_mask_units_and_sign(link_exe):
     assert 0.8 <= rate <= 1.25, f"{rate} Hz"
     # Sensor rates were asked for: SET_MESSAGE_INTERVAL for DISTANCE_SENSOR at 10 Hz.
     assert (511, 132.0, 100000.0) in rover.commands, rover.commands
-    # Guided and arming are off by default.
+    # Guided and arming are off by default, and so is HOLD when the link set
+    # no mode and the vehicle was not in GUIDED.
     assert not any(c[0] in (176, 400) for c in rover.commands)
 
 
@@ -69,37 +90,50 @@ def test_the_rover_learns_to_avoid_obstacles_through_mavlink(link_exe, tmp_path)
     # learning off from a new start (stuck when stuck) before training and
     # after every 10 training collisions; the median over trials must have
     # fallen at least tenfold at 60 (section 5: "about 60 collisions were
-    # required" for the Pioneer). On the way it does not fall steadily: single
-    # trials relapse (0 at 30, 371 at 40), which the closing note records.
+    # required" for the Pioneer), and the trained rover must get about:
+    # cells of 25 cm visited, at least three times the untrained rover's (a
+    # rover that learned to stay put has no collisions either). On the way it
+    # does not fall steadily: single trials relapse.
     # This rover's sonars range from its centre, so at contact a CS reads
     # 0.56 of full scale (the simulator's Pioneer: 0.8) and eq 9's default
     # conditioned gain (15) turns it too late: with the defaults the median
     # never falls tenfold by 60. Twice the gain, a Params file as a user gives
     # it, learns; the scale is the default's open problem (docs/findings.md).
+    # The vehicle's speed lags the setpoint by 0.3 s, so the same file holds
+    # each escape command for 5 steps (`escape_hold`): with one step the
+    # trained rover stays beside the first obstacle it meets, 3 cells in 500
+    # steps (docs/findings.md).
     params = tmp_path / "gain.toml"
-    params.write_text("conditioned_gain = 30.0\n")
-    curves = []
+    params.write_text("conditioned_gain = 30.0\nescape_hold = 5\n")
+    curves, covered = [], []
     ev = ("wander", "--learn", "off", "--free-run", "--steps", "500", "--no-unstuck")
+    kw = {"tau": 0.3, "trace": True}
     for trial in range(5):
         w = str(tmp_path / f"w{trial}.json")
-        r, code, err = run(link_exe, 100 + trial, *ev, "--params", str(params))
+        r, code, err = run(link_exe, 100 + trial, *ev, "--params", str(params), rover_kw=kw)
         assert code == 0, err
-        curve = [r.contact_steps]
+        curve, cells = [r.contact_steps], [r.cells()]
         for k in range(1, 7):
             seed = 10 * trial + k
             _, code, err = run(
-                link_exe, seed, "explore", "--free-run", "--collisions", "10", "--seed", str(seed), "--weights", w, "--params", str(params)
+                link_exe, seed, "explore", "--free-run", "--collisions", "10", "--seed", str(seed), "--weights", w, "--params", str(params),
+                rover_kw=kw,
             )
             assert code == 0, err
-            r, code, err = run(link_exe, 1000 * trial + k, *ev, "--weights", w)
+            r, code, err = run(link_exe, 1000 * trial + k, *ev, "--weights", w, rover_kw=kw)
             assert code == 0, err
             curve.append(r.contact_steps)
+            cells.append(r.cells())
         curves.append(curve)
+        covered.append(cells)
     medians = [sorted(c[k] for c in curves)[2] for k in range(7)]
+    cells = [sorted(c[k] for c in covered)[2] for k in range(7)]
     print("median collision steps per 500 at 0, 10, ..., 60 training collisions:", medians, curves)
+    print("median cells of 25 cm visited:", cells, covered)
     assert medians[0] >= 300, curves
     assert medians[6] * 10 <= medians[0], curves
     assert sum(c[6] * 10 <= medians[0] for c in curves) >= 3, curves
+    assert cells[6] >= 3 * cells[0], covered
 
 
 def test_wander_goes_straight_at_cruise_speed_and_escapes_turn_in_place(link_exe):
@@ -108,6 +142,7 @@ def test_wander_goes_straight_at_cruise_speed_and_escapes_turn_in_place(link_exe
     # 2 x 0.2 / 0.33 = 1.21 rad/s: vx 0 and that yaw rate.
     rover, code, err = run(link_exe, 3, "wander", "--learn", "off", "--steps", "3")
     assert code == 0, err
+    rover.setpoints = [s for s in rover.setpoints if s[2] or s[4]]  # after GUIDED's standing setpoints
     assert rover.setpoints[0][2] == pytest.approx(0.2, abs=1e-6) and rover.setpoints[0][4] == 0.0
     rover, code, err = run(link_exe, 3, "explore", "--free-run", "--collisions", "2")
     assert code == 0, err
@@ -174,10 +209,105 @@ def test_signed_mavlink2_both_ways(link_exe, tmp_path):
 
 
 def test_guided_and_arming_when_asked_and_hold_on_exit(link_exe):
-    rover, code, err = run(link_exe, 8, "--set-mode-guided", "--arm", "wander", "--learn", "off", "--steps", "5")
+    rover, code, err = run(link_exe, 8, "--disarm-on-exit", "wander", "--learn", "off", "--steps", "5")
     assert code == 0, err
     cmds = rover.commands
     assert (176, 1.0, 15.0) in cmds, f"DO_SET_MODE GUIDED: {cmds}"
     assert (400, 1.0, 0.0) in cmds, f"arm: {cmds}"
-    assert cmds[-1] == (176, 1.0, 4.0), f"HOLD last: {cmds}"
+    assert cmds.index((176, 1.0, 15.0)) < cmds.index((400, 1.0, 0.0)), "the mode, then arming"
+    assert cmds[-1] == (400, 0.0, 0.0), f"disarmed last: {cmds}"
+    assert rover.mode == 4 and not rover.armed, "HOLD and disarmed at the end"
     assert rover.setpoints[-1][2] == 0.0 and rover.setpoints[-1][4] == 0.0
+    assert "stop confirmed: HOLD and the disarm seen" in err, err
+
+
+# The ways out: the signals (the link's own exit), a vehicle that goes
+# silent (heartbeat and all), and rangefinders that go silent. Over TCP the
+# vehicle drops what arrives once the link has closed, so a stop written
+# just before the close is lost unless the link waits to see it.
+EXITS = [
+    ("SIGINT", {}, signal.SIGINT, 130),
+    ("SIGTERM", {}, signal.SIGTERM, 143),
+    ("a frozen vehicle", {"silent_after": 1.0}, None, 1),
+    ("lost sensors", {"sensors_for": 1.0}, None, 1),
+]
+
+
+@pytest.mark.parametrize("transport", ["udp", "tcp"])
+def test_every_way_out_ends_in_hold_seen_by_the_vehicle(link_exe, transport):
+    for name, kw, sig, want in EXITS:
+        rover, code, err = run(
+            link_exe, 9, "wander", "--learn", "off",
+            transport=transport, rover_kw={"realtime": True, **kw},
+            signal_after=1.5 if sig else None, sig=sig, timeout=30,
+        )
+        what = f"{name} over {transport}: {err}"
+        assert code == want, what
+        assert rover.mode == 4, f"the vehicle was left in mode {rover.mode}: {what}"
+        assert rover.cmd[0] == 0.0 and rover.cmd[1] == 0.0, f"its last setpoint obeyed {rover.cmd}: {what}"
+        if name == "a frozen vehicle":
+            # The link cannot see it, and says so; the vehicle still got it.
+            assert "the stop was not confirmed" in err and "no heartbeat since" in err, what
+        else:
+            assert "stop confirmed: HOLD seen" in err, what
+
+
+def test_a_refused_arm_is_an_error_with_the_autopilots_words_or_waited_for(link_exe):
+    rover, code, err = run(link_exe, 10, "wander", "--learn", "off", "--steps", "20", rover_kw={"ready_after": 30.0}, timeout=30)
+    assert code == 1, err
+    assert "MAV_CMD_COMPONENT_ARM_DISARM refused: MAV_RESULT_FAILED (4)" in err, err
+    assert "the autopilot says: Arm: AHRS: not using configured AHRS type" in err, err
+    assert rover.mode == 4 and not rover.armed and rover.steps == 0, "left in HOLD, never driven"
+    assert "stop confirmed: HOLD seen" in err, err
+    # --wait-arm asks again while the autopilot is not ready.
+    rover, code, err = run(
+        link_exe, 10, "--wait-arm", "10", "wander", "--learn", "off", "--free-run", "--steps", "20",
+        rover_kw={"ready_after": 2.0}, timeout=30,
+    )
+    assert code == 0, err
+    assert (400, 4) in rover.acks and rover.acks.count((400, 0)) == 1, rover.acks
+    assert rover.steps >= 20
+
+
+def test_a_vehicle_outside_guided_ignores_setpoints_and_the_link_says_so(link_exe):
+    rover, code, err = run(link_exe, 11, "wander", "--learn", "off", "--steps", "10", guided=False, timeout=30)
+    assert code == 0, err
+    assert rover.steps == 0 and rover.ignored >= 10
+    assert err.count("the vehicle is in MANUAL (0), not GUIDED: it ignores the setpoints") == 1, err
+    assert "10 cycles driven while the vehicle was not in GUIDED or not armed" in err, err
+
+
+def test_mode_and_arming_come_only_after_the_sensors_are_heard(link_exe):
+    # No rangefinder at all: discovery finds none (exit 2), nothing set.
+    rover, code, err = run(link_exe, 12, "--steps", "5", ranges=None, rover_kw={"sensors": []}, timeout=30)
+    assert code == 2 and "no DISTANCE_SENSOR" in err, err
+    assert not any(c[0] in (176, 400) for c in rover.commands), rover.commands
+    assert rover.mode == 0 and not rover.armed
+    # Given, and silent: exit 1, nothing set.
+    rover, code, err = run(link_exe, 12, "--steps", "5", ranges="0:0", rover_kw={"sensors": []}, timeout=30)
+    assert code == 1 and "range sensors not heard" in err, err
+    assert not any(c[0] in (176, 400) for c in rover.commands), rover.commands
+    assert rover.mode == 0 and not rover.armed
+
+
+def test_a_start_is_not_a_collision_and_a_blocked_rover_is_within_a_second(link_exe, tmp_path):
+    # The vehicle's speed lags the setpoint by 0.3 s. In an open room, 300
+    # cycles of wander (with the get-free manoeuvre) are no collision at all.
+    s = tmp_path / "s.json"
+    room = Arena(w=60.0, h=60.0, pillars=0)
+    rover, code, err = run(
+        link_exe, 13, "wander", "--learn", "off", "--steps", "300", "--period", "50ms", "--rate", "20",
+        "--summary", str(s), rover_kw={"arena": room, "realtime": True}, timeout=60,
+    )
+    assert code == 0, err
+    summary = json.loads(s.read_text())
+    assert summary["collision_events"] == 0, (summary, err)
+    assert summary["wire"]["bytes_out"] > 300 * 50 and summary["wire"]["bytes_in"] > 300 * 100, summary["wire"]
+    # Held in place with nothing in sight: the stall is the collision, within 1 s.
+    rover, code, err = run(
+        link_exe, 13, "wander", "--learn", "off", "--no-unstuck", "--free-run", "--steps", "10", "--summary", str(s),
+        rover_kw={"arena": room, "blocked": True}, timeout=30,
+    )
+    assert code == 0, err
+    summary = json.loads(s.read_text())
+    assert summary["collision_events"] == 1 and summary["collision_cycles"] >= 6, summary

@@ -8,6 +8,7 @@ use can_link::rover::{CanRover, Config, Source};
 use can_link::virtual_rover::VirtualAgilex;
 use clap::{Parser, Subcommand};
 use operant_link::simulate::{self, SimArgs as SimCommon};
+use operant_link::stall::StallSpec;
 use operant_link::{Defaults, LinkArgs, LinkError, Signals, serving};
 use std::path::PathBuf;
 use std::process::ExitCode;
@@ -202,6 +203,8 @@ fn drive(cli: &Cli) -> Result<i32, LinkError> {
         sensor_wait: 0.2,
         sensor_timeout: 2.0,
         repeat_while_reading: !cli.link.free_run,
+        stall: StallSpec::default(),
+        period: cli.link.period.unwrap_or(defaults().period).as_secs_f64(),
     };
     let signals = Signals::install()?;
     let bus = bus::open(&addr, cli.kbit.unwrap_or_else(|| profile.kbit()))?;

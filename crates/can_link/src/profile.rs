@@ -29,7 +29,7 @@ pub trait Profile: Send {
     fn stop(&mut self) -> Vec<CanFrame>;
     /// A feedback frame; a fault the rover reports is an error.
     fn on_frame(&mut self, f: &CanFrame) -> Result<(), LinkError>;
-    /// The measured forward speed, m/s, if the rover reports one.
+    /// The measured forward speed, m/s, signed (reversing is negative), if the rover reports one.
     fn speed(&self) -> Option<f64>;
     /// The measured turn rate, rad/s (magnitude), if the rover reports one:
     /// a turn in place that does not turn is a stall too.
@@ -159,8 +159,7 @@ impl Profile for Agilex {
                 }
             }
             agilex::MOTION_STATE if f.data.len() >= 2 => {
-                self.speed =
-                    Some(f64::from(i16::from_be_bytes([f.data[0], f.data[1]])).abs() / 1000.0);
+                self.speed = Some(f64::from(i16::from_be_bytes([f.data[0], f.data[1]])) / 1000.0);
                 if f.data.len() >= 4 {
                     self.turn =
                         Some(f64::from(i16::from_be_bytes([f.data[2], f.data[3]])).abs() / 1000.0);
@@ -317,7 +316,7 @@ impl Profile for Odrive {
     }
     fn speed(&self) -> Option<f64> {
         match self.vel {
-            [Some(l), Some(r)] => Some((0.5 * (l + r)).abs()),
+            [Some(l), Some(r)] => Some(0.5 * (l + r)),
             _ => None,
         }
     }
@@ -451,7 +450,7 @@ mod tests {
         assert!(e.to_string().contains("0x0102"));
         a.on_frame(&CanFrame::new(0x221, &agilex_motion(-0.25, 0.0)))
             .unwrap();
-        assert_eq!(a.speed(), Some(0.25));
+        assert_eq!(a.speed(), Some(-0.25), "reversing is a negative speed");
     }
 
     #[test]

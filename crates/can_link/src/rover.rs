@@ -9,6 +9,7 @@ use crate::dbc::SignalRef;
 use crate::frame::CanFrame;
 use crate::profile::Profile;
 use operant_core::{Polarity, SensorLayout, Wheels};
+use operant_link::stall::{Stall, StallSpec};
 use operant_link::{LinkError, Reading, Robot, WireCounters};
 use std::time::{Duration, Instant};
 
@@ -50,6 +51,11 @@ pub struct Config {
     /// Repeat the command at the profile's rate while waiting for sensors
     /// (off with `--free-run`: a lockstep simulator steps on every command).
     pub repeat_while_reading: bool,
+    /// The stalled-wheels UCS for the forward speed (the turn rate's is the
+    /// same, judged from 0.3 rad/s).
+    pub stall: StallSpec,
+    /// The control period, s: how long each command has had when the next read comes.
+    pub period: f64,
 }
 
 /// The rover.
@@ -61,9 +67,9 @@ pub struct CanRover {
     fresh: Vec<bool>,
     updated: Vec<Instant>,
     last: Option<(Vec<CanFrame>, Instant)>,
-    commanded: [f64; 2],
-    /// The last two commanded turn rates, rad/s.
-    commanded_turn: [f64; 2],
+    stall: Stall,
+    /// The turn rate's, on magnitudes (not every profile reports its sign).
+    stall_turn: Stall,
     frames_in: u64,
     frames_out: u64,
 }
@@ -76,6 +82,7 @@ impl CanRover {
         cfg: Config,
     ) -> Result<Self, LinkError> {
         let n = cfg.ranges.len();
+        let spec = cfg.stall;
         if n == 0 {
             return Err(LinkError::Config(
                 "no range sensors: give --dbc FILE and --ranges MESSAGE.SIGNAL,..., or --zenoh-sense ROBOT".into(),
@@ -89,8 +96,8 @@ impl CanRover {
             fresh: vec![false; n],
             updated: vec![Instant::now(); n],
             last: None,
-            commanded: [0.0; 2],
-            commanded_turn: [0.0; 2],
+            stall: Stall::new(spec),
+            stall_turn: Stall::new(StallSpec { least: 0.3, ..spec }),
             frames_in: 0,
             frames_out: 0,
         };
@@ -226,15 +233,16 @@ impl Robot for CanRover {
         self.fresh.iter_mut().for_each(|f| *f = false);
         r.light.clear();
         let near = r.proximity.iter().any(|&d| d <= self.cfg.collision_range);
-        // A stall: over the last two commands the rover reports a quarter or
-        // less of the forward speed asked for, or (where it reports its turn
-        // rate) of the turn rate: a box against a wall may not turn in place.
-        let slow = |measured: Option<f64>, asked: [f64; 2], least: f64| {
-            let asked = asked[0].abs().min(asked[1].abs());
-            asked >= least && measured.is_some_and(|m| m < 0.25 * asked)
-        };
-        let stalled = slow(self.profile.speed(), self.commanded, 0.05)
-            || slow(self.profile.turn_rate(), self.commanded_turn, 0.3);
+        // A stall (operant_link::stall): the rover's forward speed, or (where
+        // it reports one) its turn rate, stays under a fraction of what its
+        // response to the command would reach: a box against a wall may not
+        // turn in place. Both detectors run every cycle.
+        let dt = self.cfg.period;
+        let v = self.stall.cycle(self.profile.speed(), dt);
+        let w = self
+            .stall_turn
+            .cycle(self.profile.turn_rate().map(f64::abs), dt);
+        let stalled = v || w;
         r.collision = near || stalled;
         r.pose = self.profile.pose();
         Ok(())
@@ -252,8 +260,8 @@ impl Robot for CanRover {
         for f in &frames {
             self.send(f)?;
         }
-        self.commanded = [self.commanded[1], 0.5 * (l + r)];
-        self.commanded_turn = [self.commanded_turn[1], (r - l) / self.cfg.track];
+        self.stall.command(0.5 * (l + r));
+        self.stall_turn.command(((r - l) / self.cfg.track).abs());
         self.last = Some((frames, Instant::now()));
         Ok(())
     }
@@ -268,8 +276,8 @@ impl Robot for CanRover {
 
     fn stop(&mut self) -> Result<(), LinkError> {
         self.last = None;
-        self.commanded = [0.0; 2];
-        self.commanded_turn = [0.0; 2];
+        self.stall.command(0.0);
+        self.stall_turn.command(0.0);
         let mut r = Ok(());
         for f in self.profile.stop() {
             if let Err(e) = self.send(&f) {
@@ -323,6 +331,8 @@ mod tests {
             sensor_wait: 0.0,
             sensor_timeout: 0.05,
             repeat_while_reading: false,
+            stall: StallSpec::default(),
+            period: 0.1,
         }
     }
 
@@ -363,22 +373,35 @@ mod tests {
         // state (0x221: linear mm/s, angular mrad/s) reports the turn rate.
         let read_after = |turn_mrad: i16| {
             let mut bus = Loopback::default();
-            for _ in 0..3 {
+            for _ in 0..8 {
                 bus.incoming.push_back(range_frame(400));
             }
             let mut r = CanRover::start(Box::new(bus), Box::new(Agilex::default()), cfg()).unwrap();
             let mut reading = Reading::default();
             r.read(&mut reading).unwrap();
-            r.drive(-0.2, 0.2).unwrap();
-            r.drive(-0.2, 0.2).unwrap();
             let state = crate::profile::agilex_motion(0.0, f64::from(turn_mrad) / 1000.0);
-            r.handle(&CanFrame::new(crate::profile::agilex::MOTION_STATE, &state))
-                .unwrap();
-            r.read(&mut reading).unwrap();
-            reading.collision
+            // Cycles of 0.1 s: the stall waits out the rover's response and
+            // the 0.3 s window, well within a second.
+            (0..7)
+                .map(|_| {
+                    r.drive(-0.2, 0.2).unwrap();
+                    r.handle(&CanFrame::new(crate::profile::agilex::MOTION_STATE, &state))
+                        .unwrap();
+                    r.read(&mut reading).unwrap();
+                    reading.collision
+                })
+                .collect::<Vec<_>>()
         };
-        assert!(read_after(0), "asked 0.8 rad/s, turned none: stalled");
-        assert!(!read_after(800), "turned as asked: free");
+        let none = read_after(0);
+        assert!(
+            none[..2].iter().all(|&c| !c),
+            "a start is not a stall: {none:?}"
+        );
+        assert!(
+            none[6],
+            "asked 0.8 rad/s, turned none for 0.7 s: stalled: {none:?}"
+        );
+        assert!(read_after(800).iter().all(|&c| !c), "turned as asked: free");
     }
 
     #[test]

@@ -538,7 +538,7 @@ impl Controller {
                         0
                     };
                     escape_steps = k.saturating_add(1);
-                    (j, reverse) = persistent_escape(&self.target2, k);
+                    (j, reverse) = persistent_escape(&self.target2, k / p.escape_hold.max(1));
                 }
             } else if winner_drive == Some(Drive::Fear) {
                 j = eq::least_inhibited(&self.xm, excitatory, &mut self.target2).unwrap_or(j);

@@ -191,6 +191,14 @@ pub struct Params {
     /// and the octagon Pioneer, turning into a wall it cannot turn against,
     /// no longer stay stuck.
     pub escape_persist: bool,
+    /// With `escape_persist`: control steps each of the escape's commands is
+    /// held before the next is tried. 1 (the default): a command that did
+    /// not free the robot in one step is not repeated, right for a robot
+    /// whose wheels answer within a step. A vehicle whose speed lags (0.3 s
+    /// at 10 Hz: a forward step of 0.1 s before a backing one moves it
+    /// nowhere) needs about 1.5 time constants' worth of steps (5 at 10 Hz
+    /// for 0.3 s, docs/findings.md). Dimensionless (control steps).
+    pub escape_hold: u32,
     /// Head start, while fear wins, of the side of the map (the nodes turning
     /// the same way) that the last winner was on, as a fraction of the mean
     /// size of eq 9's conditioned input: a robot facing an obstacle keeps
@@ -317,6 +325,7 @@ impl Default for Params {
             conditioned_gain: 15.0,
             escape: true,
             escape_persist: true,
+            escape_hold: 1,
             side_hysteresis: 0.0,
             desired_in_approach: false,
             a_w: 0.5,
@@ -356,6 +365,7 @@ impl Params {
             conditioned_gain: 1.0,
             escape: false,
             escape_persist: false,
+            escape_hold: 1,
             side_hysteresis: 0.0,
             desired_in_approach: false,
             a: 0.0,
@@ -387,6 +397,12 @@ impl Params {
             "must be 2..=4096",
         )?;
         check("sigma", self.sigma, self.sigma > 0.0, "must be > 0")?;
+        check(
+            "escape_hold",
+            f64::from(self.escape_hold),
+            (1..=1000).contains(&self.escape_hold),
+            "must be 1..=1000 steps",
+        )?;
         check(
             "sigma_desired",
             self.sigma_desired,

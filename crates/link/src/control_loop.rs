@@ -231,6 +231,7 @@ pub fn run(robot: &mut dyn Robot, args: &LinkArgs, d: &Defaults, signals: &Signa
         wire: Default::default(),
         bytes_per_cycle: 0.0,
         cause: String::new(),
+        notes: Vec::new(),
         exit_code: 0,
     };
     let cause = match (behaviour, brain) {
@@ -251,6 +252,7 @@ pub fn run(robot: &mut dyn Robot, args: &LinkArgs, d: &Defaults, signals: &Signa
     // The fail-safe: whatever ended the loop, a stop goes out last.
     let stopped = robot.stop();
     s.wire = robot.counters();
+    s.notes = robot.notes();
     s.bytes_per_cycle = if s.cycles > 0 {
         (s.wire.bytes_out + s.wire.bytes_in) as f64 / s.cycles as f64
     } else {

@@ -8,7 +8,8 @@
 //! (`--zenoh`). Protocol codecs live in each link's crate, sans-IO. Also
 //! here: [`serving`] (what the link binaries' `main`s share), [`quantise`],
 //! [`testing`] (virtual-robot peers and Fig 11 through a wire), [`simulate`]
-//! (the virtual robots' shared `simulate` subcommand), [`platform`] (the
+//! (the virtual robots' shared `simulate` subcommand), [`stall`] (the
+//! stalled-wheels UCS for a vehicle with inertia), [`platform`] (the
 //! built-in robots' facts, read from `bodies/*.toml`, that the links'
 //! defaults come from) and, with zenoh, `sense_source` (range CSs from a
 //! `sense` key; the messages and client are operant-zenoh-wire's).
@@ -30,6 +31,7 @@ mod robot;
 pub mod sense_source;
 pub mod serving;
 pub mod simulate;
+pub mod stall;
 pub mod stats;
 pub mod testing;
 pub mod transport;
@@ -58,6 +60,9 @@ pub fn finish(s: &stats::Summary, args: &LinkArgs) -> i32 {
         s.collision_cycles,
         s.collision_events,
     );
+    for n in &s.notes {
+        eprintln!("{}: {n}", s.link);
+    }
     if let Some(p) = &args.summary {
         let text = serde_json::to_vec_pretty(s).unwrap_or_default();
         if let Err(e) = operant_store::write_atomic(p, &text) {

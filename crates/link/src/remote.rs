@@ -10,6 +10,9 @@ use operant_core::{SensorFrame, SensorLayout, Wheels};
 use operant_zenoh_wire::messages::{Cmd, LayoutDecl, Sense, TrainRequest};
 use operant_zenoh_wire::{Client, Options};
 
+/// The longest wait for the command that answers the first frame.
+const FIRST_EXCHANGE: std::time::Duration = std::time::Duration::from_secs(10);
+
 /// A connection to the service for one robot.
 pub struct Remote {
     client: Client,
@@ -50,7 +53,16 @@ impl Remote {
         self.time += 1.0;
         sense.time = self.time;
         sense.layout = self.declare.take();
-        let c = self.client.exchange(sense).map_err(LinkError::Remote)?;
+        // The first frame makes the service create the robot's controller
+        // (and, secured, follows the TLS handshake): the robot has not moved
+        // yet, so it may wait longer than a cycle's exchange.
+        let cycle = self.client.timeout;
+        if sense.layout.is_some() {
+            self.client.timeout = cycle.max(FIRST_EXCHANGE);
+        }
+        let c = self.client.exchange(sense).map_err(LinkError::Remote);
+        self.client.timeout = cycle;
+        let c = c?;
         if let Some(on) = self.learning.take() {
             self.send_learning(on)?;
         }

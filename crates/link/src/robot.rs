@@ -71,4 +71,9 @@ pub trait Robot {
     fn counters(&self) -> WireCounters {
         WireCounters::default()
     }
+    /// What the link has to say about the run, after `stop` (how the stop
+    /// was confirmed, what the robot refused): lines for the summary.
+    fn notes(&self) -> Vec<String> {
+        Vec::new()
+    }
 }

@@ -89,6 +89,8 @@ pub struct Summary {
     pub bytes_per_cycle: f64,
     /// Why the loop ended.
     pub cause: String,
+    /// The link's own notes (how the stop was confirmed, what was refused).
+    pub notes: Vec<String>,
     /// The process's exit code.
     pub exit_code: i32,
 }

@@ -4,6 +4,7 @@ use clap::Parser;
 use mavlink_link::robot::{Config, Rover};
 use mavlink_link::setpoint::{Limits, Setpoint};
 use mavlink_link::vehicle::{RangeKey, Ranges};
+use operant_link::stall::StallSpec;
 use operant_link::{Defaults, LinkArgs, LinkError, Signals, serving};
 use std::path::PathBuf;
 use std::process::ExitCode;
@@ -64,12 +65,31 @@ struct Cli {
     /// The vehicle's SYSTEM:COMPONENT (default: from its heartbeat).
     #[arg(long)]
     target: Option<String>,
-    /// Switch the vehicle to GUIDED at start, and to HOLD on exit (off by default: it moves a real vehicle).
+    /// Switch the vehicle to GUIDED (PX4: OFFBOARD) once the sensors are heard,
+    /// acknowledged (off by default: it moves a real vehicle). HOLD on exit either way.
     #[arg(long)]
     set_mode_guided: bool,
-    /// Arm the vehicle at start (off by default).
+    /// Arm the vehicle after the mode (off by default); a refusal is an error with the autopilot's words.
     #[arg(long)]
     arm: bool,
+    /// Seconds to go on asking to arm while the autopilot refuses (not ready yet).
+    #[arg(long, default_value_t = 0.0)]
+    wait_arm: f64,
+    /// Disarm after HOLD on exit, and wait for its acknowledgement.
+    #[arg(long)]
+    disarm_on_exit: bool,
+    /// Seconds the stop on exit waits for the vehicle's heartbeat to show HOLD.
+    #[arg(long, default_value_t = 1.5)]
+    stop_wait: f64,
+    /// Stall (the collision UCS): moving forward at under this fraction of the speed the vehicle's response expects...
+    #[arg(long, default_value_t = 0.25)]
+    stall_ratio: f64,
+    /// ... for this many seconds.
+    #[arg(long, default_value_t = 0.3)]
+    stall_window: f64,
+    /// The vehicle's speed time constant, s (default: learned from its own speed, from 0.3).
+    #[arg(long)]
+    response_time: Option<f64>,
     /// Speak MAVLink 1 (default 2).
     #[arg(long)]
     mavlink1: bool,
@@ -146,6 +166,18 @@ fn drive(cli: &Cli) -> Result<i32, LinkError> {
             "0 <= --collision-range < --max-range".into(),
         ));
     }
+    let stall = StallSpec {
+        ratio: cli.stall_ratio,
+        window: cli.stall_window,
+        response: cli.response_time,
+        ..StallSpec::default()
+    };
+    stall.check().map_err(LinkError::Config)?;
+    if !(cli.wait_arm >= 0.0 && cli.stop_wait >= 0.0) {
+        return Err(LinkError::Config(
+            "--wait-arm and --stop-wait: 0 or more seconds".into(),
+        ));
+    }
     let cfg = Config {
         ranges: match cli.obstacle_bins {
             Some(0) => return Err(LinkError::Config("--obstacle-bins: at least 1".into())),
@@ -166,6 +198,10 @@ fn drive(cli: &Cli) -> Result<i32, LinkError> {
         target,
         set_guided: cli.set_mode_guided,
         arm: cli.arm,
+        wait_arm: cli.wait_arm,
+        disarm_on_exit: cli.disarm_on_exit,
+        stop_wait: cli.stop_wait,
+        stall,
         mavlink1: cli.mavlink1,
         signing_key: cli.signing_key.as_deref().map(key).transpose()?,
         repeat_while_reading: !cli.link.free_run,

@@ -2,11 +2,19 @@
 //! state out. The vehicle's ids from its heartbeat (or flags), the link's
 //! health from the heartbeat's age, range CSs from DISTANCE_SENSOR (one CS
 //! per id and orientation) or OBSTACLE_DISTANCE (sectors binned), speed from
-//! LOCAL_POSITION_NED or VFR_HUD, pose from LOCAL_POSITION_NED and ATTITUDE.
+//! LOCAL_POSITION_NED or VFR_HUD, pose from LOCAL_POSITION_NED and ATTITUDE,
+//! and what the autopilot says of itself: its mode and arming (HEARTBEAT),
+//! its answers to commands (COMMAND_ACK) and its words (STATUSTEXT).
 
 use mavlink::MavHeader;
-use mavlink::dialects::common::{MavAutopilot, MavMessage, MavType};
+use mavlink::dialects::common::{
+    MavAutopilot, MavCmd, MavMessage, MavModeFlag, MavResult, MavType,
+};
 use operant_link::Pose;
+use std::collections::VecDeque;
+
+/// How many of the autopilot's latest STATUSTEXTs are kept for messages.
+const TEXTS: usize = 4;
 
 /// One range CS: a DISTANCE_SENSOR's id and orientation (MAV_SENSOR_ROTATION).
 #[derive(Debug, Clone, Copy, PartialEq, Eq, PartialOrd, Ord)]
@@ -57,11 +65,25 @@ pub struct Vehicle {
     values: Vec<Option<(f64, f64)>>,
     /// Readings since the last `take`.
     fresh: Vec<bool>,
-    /// Ground speed, m/s, and when.
+    /// Ground speed, m/s, and when (VFR_HUD's, unsigned).
     pub speed: Option<(f64, f64)>,
+    /// Velocity north and east, m/s (LOCAL_POSITION_NED).
+    velocity: Option<(f64, f64)>,
+    /// LOCAL_POSITION_NED's time_boot_ms, s: the vehicle's own clock.
+    velocity_time: Option<f64>,
     north_east: Option<(f64, f64)>,
     yaw: Option<f64>,
     origin: Option<(f64, f64, f64)>,
+    /// The autopilot's kind, custom mode and armed flag from its heartbeat.
+    pub autopilot: Option<MavAutopilot>,
+    /// Its custom mode.
+    pub custom_mode: Option<u32>,
+    /// Armed (HEARTBEAT base_mode SAFETY_ARMED).
+    pub armed: Option<bool>,
+    /// The latest COMMAND_ACK per command, with when it came.
+    acks: Vec<(MavCmd, MavResult, f64)>,
+    /// The autopilot's latest STATUSTEXTs.
+    texts: VecDeque<String>,
     /// Messages seen.
     pub messages: u64,
 }
@@ -80,9 +102,16 @@ impl Vehicle {
             values: vec![None; n],
             fresh: vec![false; n],
             speed: None,
+            velocity: None,
+            velocity_time: None,
             north_east: None,
             yaw: None,
             origin: None,
+            autopilot: None,
+            custom_mode: None,
+            armed: None,
+            acks: Vec::new(),
+            texts: VecDeque::new(),
             messages: 0,
         }
     }
@@ -108,6 +137,11 @@ impl Vehicle {
         self.last_heartbeat.map(|t| now - t)
     }
 
+    /// When the vehicle's last heartbeat came (None: never).
+    pub fn heartbeat_at(&self) -> Option<f64> {
+        self.last_heartbeat
+    }
+
     /// One message from the link.
     pub fn on_message(&mut self, h: &MavHeader, m: &MavMessage, now: f64) {
         self.messages += 1;
@@ -127,6 +161,31 @@ impl Vehicle {
                     self.target
                         .get_or_insert((h.system_id as u8, h.component_id));
                     self.last_heartbeat = Some(now);
+                    self.autopilot = Some(hb.autopilot);
+                    self.custom_mode = Some(hb.custom_mode);
+                    self.armed = Some(
+                        hb.base_mode
+                            .contains(MavModeFlag::MAV_MODE_FLAG_SAFETY_ARMED),
+                    );
+                }
+            }
+            MavMessage::COMMAND_ACK(a) if self.sent_by_vehicle(h) => {
+                self.acks.retain(|(c, _, _)| *c != a.command);
+                self.acks.push((a.command, a.result, now));
+            }
+            MavMessage::STATUSTEXT(t) if self.sent_by_vehicle(h) => {
+                let text = t
+                    .text
+                    .to_str()
+                    .unwrap_or_default()
+                    .trim_end_matches('\0')
+                    .trim()
+                    .to_string();
+                if !text.is_empty() {
+                    if self.texts.len() == TEXTS {
+                        self.texts.pop_front();
+                    }
+                    self.texts.push_back(text);
                 }
             }
             MavMessage::DISTANCE_SENSOR(d) => {
@@ -175,12 +234,47 @@ impl Vehicle {
             }
             MavMessage::LOCAL_POSITION_NED(p) => {
                 self.speed = Some((f64::from(p.vx).hypot(f64::from(p.vy)), now));
+                self.velocity = Some((f64::from(p.vx), f64::from(p.vy)));
+                self.velocity_time = Some(f64::from(p.time_boot_ms) / 1000.0);
                 self.north_east = Some((f64::from(p.x), f64::from(p.y)));
             }
             MavMessage::VFR_HUD(v) => self.speed = Some((f64::from(v.groundspeed.abs()), now)),
             MavMessage::ATTITUDE(a) => self.yaw = Some(f64::from(a.yaw)),
             _ => {}
         }
+    }
+
+    /// A message from the vehicle's ids (any, while they are not known).
+    fn sent_by_vehicle(&self, h: &MavHeader) -> bool {
+        self.target.is_none_or(|(s, _)| u32::from(s) == h.system_id)
+    }
+
+    /// The speed along the vehicle's heading, m/s, signed (reversing is
+    /// negative): LOCAL_POSITION_NED's velocity on ATTITUDE's yaw; without
+    /// them, VFR_HUD's ground speed (a magnitude).
+    pub fn forward_speed(&self) -> Option<f64> {
+        match (self.velocity, self.yaw) {
+            (Some((vn, ve)), Some(yaw)) => Some(vn * yaw.cos() + ve * yaw.sin()),
+            _ => self.speed.map(|(s, _)| s),
+        }
+    }
+
+    /// When, by the vehicle's clock (s since its boot), the latest velocity was measured.
+    pub fn velocity_time(&self) -> Option<f64> {
+        self.velocity_time
+    }
+
+    /// The autopilot's latest COMMAND_ACK for `cmd` after time `since`.
+    pub fn ack(&self, cmd: MavCmd, since: f64) -> Option<MavResult> {
+        self.acks
+            .iter()
+            .find(|(c, _, t)| *c == cmd && *t >= since)
+            .map(|(_, r, _)| *r)
+    }
+
+    /// The autopilot's latest words, oldest first, `; `-joined ("" if none).
+    pub fn texts(&self) -> String {
+        self.texts.iter().cloned().collect::<Vec<_>>().join("; ")
     }
 
     /// True when every CS has a reading since the last `take`.
@@ -400,6 +494,79 @@ mod tests {
             (p.theta - std::f64::consts::FRAC_PI_2).abs() < 1e-6,
             "a left turn is positive: {p:?}"
         );
+    }
+
+    #[test]
+    fn mode_arming_acks_and_words_from_the_autopilot_only() {
+        let mut v = Vehicle::new(Ranges::Distance(vec![]), None);
+        let mut hb = HEARTBEAT_DATA {
+            mavtype: MavType::MAV_TYPE_GROUND_ROVER,
+            autopilot: MavAutopilot::MAV_AUTOPILOT_ARDUPILOTMEGA,
+            custom_mode: 15,
+            base_mode: MavModeFlag::MAV_MODE_FLAG_CUSTOM_MODE_ENABLED
+                | MavModeFlag::MAV_MODE_FLAG_SAFETY_ARMED,
+            ..Default::default()
+        };
+        v.on_message(&h(1, 1), &MavMessage::HEARTBEAT(hb.clone()), 1.0);
+        assert_eq!((v.custom_mode, v.armed), (Some(15), Some(true)));
+        hb.base_mode = MavModeFlag::MAV_MODE_FLAG_CUSTOM_MODE_ENABLED;
+        hb.custom_mode = 4;
+        v.on_message(&h(1, 1), &MavMessage::HEARTBEAT(hb), 2.0);
+        assert_eq!(
+            (v.custom_mode, v.armed, v.heartbeat_at()),
+            (Some(4), Some(false), Some(2.0))
+        );
+        let ack = |result| {
+            MavMessage::COMMAND_ACK(COMMAND_ACK_DATA {
+                command: MavCmd::MAV_CMD_COMPONENT_ARM_DISARM,
+                result,
+            })
+        };
+        v.on_message(&h(1, 1), &ack(MavResult::MAV_RESULT_FAILED), 3.0);
+        v.on_message(&h(7, 1), &ack(MavResult::MAV_RESULT_ACCEPTED), 3.5);
+        assert_eq!(
+            v.ack(MavCmd::MAV_CMD_COMPONENT_ARM_DISARM, 2.5),
+            Some(MavResult::MAV_RESULT_FAILED),
+            "another system's ack is not the vehicle's"
+        );
+        assert_eq!(
+            v.ack(MavCmd::MAV_CMD_COMPONENT_ARM_DISARM, 3.1),
+            None,
+            "older than asked"
+        );
+        let text = |t: &[u8]| {
+            let mut d = [0u8; 50];
+            d[..t.len()].copy_from_slice(t);
+            MavMessage::STATUSTEXT(STATUSTEXT_DATA {
+                text: d.into(),
+                ..Default::default()
+            })
+        };
+        for k in 0..6u8 {
+            v.on_message(&h(1, 1), &text(&[b'a' + k]), 4.0);
+        }
+        assert_eq!(v.texts(), "c; d; e; f", "the latest four, oldest first");
+    }
+
+    #[test]
+    fn the_forward_speed_is_signed_along_the_heading() {
+        let mut v = Vehicle::new(Ranges::Distance(vec![]), None);
+        // Facing east (yaw 90 degrees), moving west at 0.3 m/s: reversing.
+        for m in [
+            MavMessage::LOCAL_POSITION_NED(LOCAL_POSITION_NED_DATA {
+                time_boot_ms: 1500,
+                vy: -0.3,
+                ..Default::default()
+            }),
+            MavMessage::ATTITUDE(ATTITUDE_DATA {
+                yaw: std::f32::consts::FRAC_PI_2,
+                ..Default::default()
+            }),
+        ] {
+            v.on_message(&h(1, 1), &m, 0.0);
+        }
+        assert!((v.forward_speed().unwrap() + 0.3).abs() < 1e-6);
+        assert_eq!(v.velocity_time(), Some(1.5));
     }
 
     #[test]
