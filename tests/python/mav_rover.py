@@ -145,7 +145,7 @@ class Rover(threading.Thread):
         self.acks = []  # (command, result)
         self.ignored = 0  # setpoints outside GUIDED or disarmed
         self.cmd = (0.0, 0.0, 0.0)  # (vx, yaw rate, wall time) for realtime
-        self.first_heard = None
+        self.armed_at = None
         self.stream_period = 0.1
         self.visited = set() if trace else None
         self.r = radius
@@ -201,12 +201,12 @@ class Rover(threading.Thread):
 
     def send_sensors(self):
         m, t = self.link.mav, self.ms()
-        if self.silent_after is not None and self.since_heard() >= self.silent_after:
+        if self.silent_after is not None and self.since_armed() >= self.silent_after:
             return  # frozen: nothing goes out (it still reads)
         vn, ve = self.v * math.cos(self.th), -self.v * math.sin(self.th)
         m.local_position_ned_send(t, self.x, -self.y, 0.0, vn, ve, 0.0)
         m.attitude_send(t, 0.0, 0.0, -self.th, 0.0, 0.0, 0.0)
-        if self.sensors_for is not None and self.since_heard() >= self.sensors_for:
+        if self.sensors_for is not None and self.since_armed() >= self.sensors_for:
             return  # the rangefinders went silent
         for sid, orient, heading in self.sensors:
             a = self.th + math.radians(heading)
@@ -229,16 +229,16 @@ class Rover(threading.Thread):
         now = time.monotonic()
         if self.heartbeat_for is not None and now - self.t0 >= self.heartbeat_for:
             return
-        if self.silent_after is not None and self.since_heard() >= self.silent_after:
+        if self.silent_after is not None and self.since_armed() >= self.silent_after:
             return
         base = mav.MAV_MODE_FLAG_CUSTOM_MODE_ENABLED | (mav.MAV_MODE_FLAG_SAFETY_ARMED if self.armed else 0)
         self.link.mav.heartbeat_send(
             mav.MAV_TYPE_GROUND_ROVER, mav.MAV_AUTOPILOT_ARDUPILOTMEGA, base, self.mode, mav.MAV_STATE_ACTIVE
         )
 
-    def since_heard(self):
-        """Seconds since the link's first message (0 before it)."""
-        return 0.0 if self.first_heard is None else time.monotonic() - self.first_heard
+    def since_armed(self):
+        """Seconds since the link took control (armed the vehicle; 0 before)."""
+        return 0.0 if self.armed_at is None else time.monotonic() - self.armed_at
 
     def ack(self, command, result):
         self.acks.append((command, result))
@@ -262,6 +262,8 @@ class Rover(threading.Thread):
                 self.link.mav.statustext_send(mav.MAV_SEVERITY_CRITICAL, b"Arm: AHRS: not using configured AHRS type")
             else:
                 self.armed = True
+                if self.armed_at is None:
+                    self.armed_at = time.monotonic()
                 self.ack(msg.command, mav.MAV_RESULT_ACCEPTED)
                 self.heartbeat()
         else:
@@ -307,10 +309,10 @@ class Rover(threading.Thread):
             msg = self.link.recv_match(blocking=True, timeout=0.01 if self.realtime else 0.05)
             if msg is None:
                 continue
-            heard = True
             self.last_message = time.monotonic()
-            if self.first_heard is None:
-                self.first_heard = self.last_message
+            if not heard:
+                last_hb = 0.0  # a heartbeat at once to a link just heard (a TCP client just accepted)
+            heard = True
             kind = msg.get_type()
             if kind == "HEARTBEAT" and msg.get_srcComponent() == 191:
                 self.companion_heartbeats.append((time.monotonic(), msg.type, msg.autopilot, msg.get_srcComponent()))

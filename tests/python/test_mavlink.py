@@ -228,7 +228,7 @@ def test_guided_and_arming_when_asked_and_hold_on_exit(link_exe):
 EXITS = [
     ("SIGINT", {}, signal.SIGINT, 130),
     ("SIGTERM", {}, signal.SIGTERM, 143),
-    ("a frozen vehicle", {"silent_after": 1.0}, None, 1),
+    ("a frozen vehicle", {"silent_after": 1.0}, None, 1),  # seconds after arming
     ("lost sensors", {"sensors_for": 1.0}, None, 1),
 ]
 
