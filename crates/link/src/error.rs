@@ -40,7 +40,15 @@ impl std::error::Error for LinkError {}
 impl LinkError {
     /// The same error with `what` in front of its message.
     pub fn context(self, what: impl fmt::Display) -> Self {
-        let f = |m: String| format!("{what}: {m}");
+        self.map_message(|m| format!("{what}: {m}"))
+    }
+
+    /// The same error with `then` after its message (what followed it).
+    pub fn then(self, then: impl fmt::Display) -> Self {
+        self.map_message(|m| format!("{m}; {then}"))
+    }
+
+    fn map_message(self, f: impl FnOnce(String) -> String) -> Self {
         match self {
             LinkError::Io(m) => LinkError::Io(f(m)),
             LinkError::Closed(m) => LinkError::Closed(f(m)),

@@ -92,11 +92,6 @@ impl Stall {
         self.tau
     }
 
-    /// The speed the response model expects now.
-    pub fn expected(&self) -> f64 {
-        self.expected
-    }
-
     /// `dt` seconds under the current command have passed and the vehicle
     /// reports `measured` (signed; `None`: no report): true while stalled.
     pub fn cycle(&mut self, measured: Option<f64>, dt: f64) -> bool {

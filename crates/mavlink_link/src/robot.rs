@@ -253,8 +253,8 @@ impl Rover {
             return Err(e);
         }
         if let Err(e) = r.take_control() {
-            let stop = r.stop_confirmed();
-            return Err(with_stop(e, &stop));
+            let (Ok(stop) | Err(stop)) = r.stop_confirmed();
+            return Err(e.then(stop));
         }
         Ok(r)
     }
@@ -696,20 +696,6 @@ impl Rover {
 /// HOLD in a heartbeat heard since `t0`.
 fn hold_seen(v: &Vehicle, ap: Option<MavAutopilot>, t0: f64) -> bool {
     v.heartbeat_at().is_some_and(|t| t >= t0) && v.custom_mode.is_some_and(|c| Mode::Hold.is(ap, c))
-}
-
-/// A start's error with what the stop after it did.
-fn with_stop(e: LinkError, stop: &Result<String, String>) -> LinkError {
-    let s = match stop {
-        Ok(s) | Err(s) => s,
-    };
-    match e {
-        LinkError::Robot(m) => LinkError::Robot(format!("{m}; {s}")),
-        LinkError::Timeout(m) => LinkError::Timeout(format!("{m}; {s}")),
-        LinkError::Closed(m) => LinkError::Closed(format!("{m}; {s}")),
-        LinkError::Io(m) => LinkError::Io(format!("{m}; {s}")),
-        other => other,
-    }
 }
 
 impl Drop for Rover {
