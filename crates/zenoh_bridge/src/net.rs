@@ -5,6 +5,7 @@
 
 use crate::service::{Admission, Answer, Claim, Config, Service, save_snapshots};
 use crate::share::{Membership, Storage};
+use crate::store::Store;
 use operant_zenoh_wire::messages::{Cmd, SharedState};
 pub use operant_zenoh_wire::options::{Options, zenoh_config};
 use operant_zenoh_wire::{Format, Keys};
@@ -258,6 +259,7 @@ fn make_and_answer(
     s: &zenoh::Session,
     k: &Keys,
     svc: &Mutex<Service>,
+    own: Option<&Mutex<Store>>,
     links: &Links,
     q: Queued,
     shared: Option<SharedState>,
@@ -288,13 +290,24 @@ fn make_and_answer(
         let r = m.make(decl.as_ref());
         (m, r)
     });
-    let Ok(answer) = svc.lock().map(|mut g| {
+    // A state put since the fetch (this member's storage inserts before
+    // the service hears of it, and the service is locked here) that is
+    // newer than the one made from: not adopted, the frame not answered;
+    // the robot's next frame is made from that state.
+    let Ok(Some(answer)) = svc.lock().map(|mut g| {
         if let Some((m, r)) = made {
+            let newer = own
+                .and_then(|o| o.lock().ok())
+                .is_some_and(|st| m.superseded_by(st.get(&q.robot)));
+            if newer {
+                g.made(&q.robot);
+                return None;
+            }
             g.adopt(&q.robot, m, r);
         }
         let a = g.on_parsed(&q.robot, parsed, q.format, now);
         g.made(&q.robot);
-        a
+        Some(a)
     }) else {
         return;
     };
@@ -495,10 +508,13 @@ pub fn serve(o: &Options, mut config: Config) -> Result<Running, String> {
                     let newest = SharedState::newest(theirs.into_iter().chain([mine]));
                     fetched.insert(r, newest);
                 }
+                // Every queued frame of a robot gets its fetched state: the
+                // first may wait for the old owner, and a later one given
+                // none would make the robot new, its learning lost.
                 for q in batch {
-                    let shared = fetched.get_mut(&q.robot).and_then(Option::take);
+                    let shared = fetched.get(&q.robot).cloned().flatten();
                     let now = t0.elapsed().as_secs_f64();
-                    make_and_answer(&s, &k, &svc, &links, q, shared, now);
+                    make_and_answer(&s, &k, &svc, own.as_deref(), &links, q, shared, now);
                 }
             }
         }));

@@ -212,6 +212,15 @@ pub struct Maker {
 }
 
 impl Maker {
+    /// Whether `newest`, a state put since this maker's was fetched, is
+    /// newer than it (more frames; of equal frames, released beats held):
+    /// the old owner let the robot go, or answered it further, while this
+    /// one was being made (a partition that heals), so the robot is made
+    /// again from `newest` on its next frame instead.
+    pub fn superseded_by(&self, newest: Option<&SharedState>) -> bool {
+        newest.is_some_and(|s| (s.frames, s.released) > (self.frames, self.handed.is_some()))
+    }
+
     /// The robot: from its saved state (memory, then its file), else a new
     /// controller with the frame's declared layout or the default one.
     pub fn make(&self, decl: Option<&LayoutDecl>) -> Result<Robot, String> {
@@ -490,6 +499,14 @@ impl Service {
             if now - since < HANDOFF_WAIT {
                 return Claim::Wait;
             }
+        }
+        // Waited for, and this fetch found nothing: still waited for (a
+        // fetch that timed out is no sign that the holder let go).
+        if shared.is_none()
+            && let Some(since) = self.waiting.get(robot)
+            && now - since < HANDOFF_WAIT
+        {
+            return Claim::Wait;
         }
         self.waiting.remove(robot);
         if let Some(r) = self.resumed.remove(robot) {

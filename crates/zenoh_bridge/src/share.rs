@@ -47,11 +47,14 @@ pub fn storage(
                 .robot_of(sample.key_expr().as_str(), "snapshot")
                 .zip(decode(&sample.payload().to_bytes()))
                 .filter(|(robot, state)| state.robot == *robot);
+            // Held before the service hears of it: a maker that checks this
+            // storage under the service's lock sees every state `on_put`
+            // has not yet weighed (net.rs, `make_and_answer`).
             if let Some((_, state)) = ok {
-                on_put(&state);
                 if let Ok(mut g) = st.lock() {
-                    g.insert(state);
+                    g.insert(state.clone());
                 }
+                on_put(&state);
             }
         })
         .wait()

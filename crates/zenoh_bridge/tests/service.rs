@@ -604,6 +604,12 @@ fn a_new_owner_waits_for_a_live_holder_to_let_go_but_not_for_a_dead_one() {
         b.claim(&x, Some(held.clone()), 10.0 + HANDOFF_WAIT * 0.9),
         Claim::Wait
     ));
+    // A later fetch that found nothing (timed out) is no sign the holder let
+    // go: still waited for, not made new with its learning lost.
+    assert!(matches!(
+        b.claim(&x, None, 10.0 + HANDOFF_WAIT * 0.5),
+        Claim::Wait
+    ));
     // ...for at most HANDOFF_WAIT, then takes the last shared state.
     assert!(matches!(
         b.claim(&x, Some(held.clone()), 10.0 + HANDOFF_WAIT),
@@ -618,6 +624,38 @@ fn a_new_owner_waits_for_a_live_holder_to_let_go_but_not_for_a_dead_one() {
     ));
     // Nothing shared anywhere: a new robot.
     assert!(matches!(c.claim("fresh", None, 0.0), Claim::Make(_)));
+}
+
+/// A partition heals while a member makes a robot from the copy it fetched:
+/// the old owner's release, put meanwhile, supersedes that copy, so the
+/// maker's robot is not adopted (net.rs checks this under the lock).
+#[test]
+fn a_release_put_while_a_robot_is_made_supersedes_the_copy_fetched() {
+    let x = robot_owned_by("b", &["a", "b"]);
+    let mut a = member_of_fleet("a", &[]);
+    teach(&mut a, &x, 0.0);
+    let held = a.to_share().pop().unwrap();
+    let mut b = member_of_fleet("b", &[]);
+    let Claim::Make(m) = b.claim(&x, Some(held.clone()), 0.0) else {
+        panic!("a dead holder is not waited for");
+    };
+    assert!(!m.superseded_by(None));
+    assert!(!m.superseded_by(Some(&held)), "the copy it was made from");
+    let released = a.member("b", true).pop().expect("a lets x go");
+    assert_eq!(released.frames, held.frames);
+    assert!(m.superseded_by(Some(&released)), "same frames, released");
+    let further = operant_zenoh::messages::SharedState {
+        frames: held.frames + 1,
+        ..held.clone()
+    };
+    assert!(m.superseded_by(Some(&further)), "answered further");
+    // A robot made from the release is not superseded by the held copy.
+    let mut c = member_of_fleet("b", &[]);
+    let Claim::Make(m) = c.claim(&x, Some(released.clone()), 0.0) else {
+        panic!("released: taken");
+    };
+    assert!(!m.superseded_by(Some(&held)));
+    assert!(!m.superseded_by(Some(&released)));
 }
 
 /// A partition that heals: a member cut off keeps its robots' controllers,
