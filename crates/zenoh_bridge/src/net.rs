@@ -255,6 +255,7 @@ fn declared_keys(
 /// made, not when the frame came: the watchdog counts a robot's silence
 /// from its last step, so a frame that waited for the maker longer than
 /// the watchdog's timeout does not draw a stop right behind its answer.
+#[allow(clippy::too_many_arguments)] // the maker thread's handles, one call site
 fn make_and_answer(
     s: &zenoh::Session,
     k: &Keys,
