@@ -7,9 +7,11 @@ from fmpy.fmi2 import FMU2Slave, fmi2CallbackFunctions, fmi2CallbackLoggerTYPE
 
 
 class Slave:
-    """One instance of an FMU: variables by name, an optional message log."""
+    """One instance of an FMU: variables by name, an optional message log,
+    and with `calls` a list that gets every FMI call and its status as fmpy
+    prints them."""
 
-    def __init__(self, path, name="instance", guid=None, start=None, log=None, logging_on=False):
+    def __init__(self, path, name="instance", guid=None, start=None, log=None, logging_on=False, calls=None):
         self.md = read_model_description(str(path))
         self.dir = extract(str(path))
         self.vr = {v.name: v.valueReference for v in self.md.modelVariables}
@@ -20,6 +22,7 @@ class Slave:
             unzipDirectory=self.dir,
             modelIdentifier=self.md.coSimulation.modelIdentifier,
             instanceName=name,
+            fmiCallLogger=None if calls is None else calls.append,
         )
         self._cb = fmi2CallbackFunctions()
 

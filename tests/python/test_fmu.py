@@ -2,6 +2,7 @@
 
 import json
 import math
+import re
 
 import numpy as np
 import pytest
@@ -147,11 +148,11 @@ def _train_to(ctl, arena, collisions):
 
 def _controller_snapshot(ctl):
     """The learned state inside the FMU's serialized state (8 bytes of the
-    communication time, then the model's JSON)."""
+    communication time, 1 of the lifecycle stage, then the model's JSON)."""
     state = ctl.fmu.getFMUstate()
     blob = bytes(ctl.fmu.serializeFMUstate(state))
     ctl.fmu.freeFMUstate(state)
-    return json.loads(blob[8:])["controller"]
+    return json.loads(blob[9:])["controller"]
 
 
 def test_fig11_through_the_fmu_pair_with_train_is_the_simulators_run_bit_for_bit(dist, operant_cli):
@@ -399,10 +400,10 @@ def _raw(slave, name, *argtypes):
 
 
 @pytest.mark.parametrize("model", MODELS)
-def test_the_fmusim_state_pattern_frees_once_with_a_warning_and_restores(dist, model):
+def test_the_fmusim_state_pattern_frees_once_logs_a_warning_and_restores(dist, model):
     """fmusim 0.0.39's --final-fmu-state-file / --initial-fmu-state-file:
     `fmi2FreeFMUstate(c, s)` with the state itself, not its address. Each
-    FMU frees it once with a logged warning, refuses a second free with a
+    FMU frees it once (fmi2OK, the slip logged as a warning), refuses a second free with a
     logged error, and steps on from the restored bytes as it did from the
     saved state; an out-of-range fmi2StatusKind is an error, not a crash."""
     import ctypes
@@ -421,8 +422,8 @@ def test_the_fmusim_state_pattern_frees_once_with_a_warning_and_restores(dist, m
     for _ in range(5):
         s.step()
         after.append(s.get_reals(outputs))
-    assert free(s.fmu.component, state) == 1, "fmi2Warning"
-    assert any(st == 1 and "itself" in m for st, _, m in log), log
+    assert free(s.fmu.component, state) == 0, "fmi2OK: freed as the caller meant"
+    assert any(st == 1 and "itself" in m for st, _, m in log), "the slip logged as a warning"
     assert free(s.fmu.component, state) == 3, "a double free is fmi2Error"
     assert any(st == 3 and "already freed" in m for st, _, m in log), log
     t = ctypes.c_double(-1.0)
@@ -431,7 +432,7 @@ def test_the_fmusim_state_pattern_frees_once_with_a_warning_and_restores(dist, m
     assert any("fmi2StatusKind 7" in m for _, _, m in log), log
     restored = s.fmu.deSerializeFMUstate(saved)
     s.fmu.setFMUstate(restored)
-    assert free(s.fmu.component, restored) == 1
+    assert free(s.fmu.component, restored) == 0
     s.t -= 0.5
     again = []
     for _ in range(5):
@@ -439,3 +440,78 @@ def test_the_fmusim_state_pattern_frees_once_with_a_warning_and_restores(dist, m
         again.append(s.get_reals(outputs))
     assert again == after, "restored from the bytes, the FMU continues as it did"
     s.close()
+
+
+def _fmusim_free(slave, state):
+    """fmusim's `FMI2FreeFMUstate(S, FMUState)`: the state itself where its
+    address belongs (FMIUtil.c)."""
+    import ctypes
+
+    return _raw(slave, "fmi2FreeFMUstate", ctypes.c_void_p, ctypes.c_void_p)(slave.fmu.component, state)
+
+
+def _pair_rows(ctl, arena, k0, k1):
+    """The controller and its arena closed in a loop from step k0 to k1 (the
+    controller's `train` on): every output of both after each step."""
+    outs = [
+        [v.name for v in s.md.modelVariables if v.causality == "output" and v.type == "Real"] for s in (ctl, arena)
+    ]
+    inputs = {v.name for v in ctl.md.modelVariables if v.causality == "input"}
+    sensed = [v.name for v in arena.md.modelVariables if v.causality == "output" and v.type == "Real" and v.name in inputs]
+    rows = []
+    for k in range(k0, k1):
+        ctl.set_reals(sensed, arena.get_reals(sensed))
+        ctl.set("collision", arena.get("collision"))
+        for s in (ctl, arena):
+            s.fmu.doStep(currentCommunicationPoint=k * 0.1, communicationStepSize=0.1)
+            if s is ctl:
+                arena.set_reals(["wheel_left", "wheel_right"], ctl.get_reals(["wheel_left", "wheel_right"]))
+        rows.append([list(s.get_reals(o)) for s, o in zip((ctl, arena), outs)] + [arena.get("collision")])
+    return rows
+
+
+@pytest.mark.parametrize("body", ["Khepera", "Pioneer", "Epuck"])
+def test_fmusims_save_and_resume_continue_a_run_exactly(dist, body):
+    """fmusim 0.0.39's `--final-fmu-state-file` then `--initial-fmu-state-file`
+    with `--start-time 5`, call for call (FMI2CSSimulation.c, FMIUtil.c), on
+    the controller and the arena of one body closed in a loop: save =
+    initialise, step to 5 s, get and serialize the state, free it the way
+    fmusim does (the state itself), terminate; resume = a fresh instance,
+    deserialize, set, free the same way, step on from 5 s with no
+    initialization. Every call of both FMUs returns fmi2OK, and 0-5 saved
+    plus 5-10 resumed equals a continuous 0-10 in every output, every step."""
+    ctl_fmu, arena_fmu = dist / f"OperantController{body}.fmu", dist / f"OperantArena{body}.fmu"
+    pair = lambda tag, calls: (
+        Slave(ctl_fmu, name=f"ctl-{tag}", start={"train": True, "training.seed": 3}, calls=calls),
+        Slave(arena_fmu, name=f"arena-{tag}", start={"seed": 3}, calls=calls),
+    )
+    ctl, arena = (s.init() for s in pair("continuous", None))
+    continuous = _pair_rows(ctl, arena, 0, 100)
+    ctl.close()
+    arena.close()
+    assert any(r[-1] for r in continuous), "the arena's robot collides within 10 s"
+    assert len({tuple(r[1]) for r in continuous}) > 50, "and moves"
+
+    calls = []
+    ctl, arena = (s.init() for s in pair("save", calls))
+    saved_rows = _pair_rows(ctl, arena, 0, 50)
+    files = []
+    for s in (ctl, arena):
+        state = s.fmu.getFMUstate()
+        files.append(bytes(s.fmu.serializeFMUstate(state)))
+        assert _fmusim_free(s, state) == 0, "fmi2OK for fmusim's free"
+        s.fmu.terminate()
+        s.fmu.freeInstance()
+    ctl, arena = pair("resume", calls)
+    for s, b in zip((ctl, arena), files):
+        state = s.fmu.deSerializeFMUstate(b)
+        s.fmu.setFMUstate(state)
+        assert _fmusim_free(s, state) == 0
+    resumed_rows = _pair_rows(ctl, arena, 50, 100)
+    for s in (ctl, arena):
+        s.fmu.terminate()
+        s.fmu.freeInstance()
+    statuses = [c for c in calls if re.search(r" -> [A-Z]+$", c) and not c.endswith(" -> OK")]
+    assert not statuses, statuses[:5]
+    assert any("fmi2SetFMUstate" in c for c in calls) and any("fmi2DoStep" in c for c in calls)
+    assert saved_rows + resumed_rows == continuous

@@ -4,6 +4,7 @@
 //! instance and its model.
 
 use crate::instance::{Instance, st};
+use crate::saved::{pack, split, unpack};
 use crate::states::Kind;
 use crate::types::*;
 use crate::vars::Value;
@@ -524,32 +525,6 @@ setter!(
     }
 );
 
-/// What a state holds: the communication point, then the model's bytes.
-fn pack(i: &Instance) -> Result<Vec<u8>, String> {
-    let mut b = i.time.to_le_bytes().to_vec();
-    b.extend(i.model.save()?);
-    Ok(b)
-}
-
-/// A state's communication point and model bytes, or why they are not one.
-fn split(b: &[u8]) -> Result<(f64, &[u8]), String> {
-    let Some((t, rest)) = b.split_first_chunk::<8>() else {
-        return Err(format!("a state is at least 8 bytes, not {}", b.len()));
-    };
-    let t = f64::from_le_bytes(*t);
-    if !t.is_finite() {
-        return Err(format!("the state's communication point {t} is not finite"));
-    }
-    Ok((t, rest))
-}
-
-fn unpack(i: &mut Instance, b: &[u8]) -> Result<(), String> {
-    let (t, model) = split(b)?;
-    i.model.restore(model)?;
-    i.time = t;
-    Ok(())
-}
-
 /// An `fmi2FMUstate*` argument, resolved without following anything this
 /// instance did not make.
 enum ByAddress {
@@ -668,12 +643,7 @@ pub unsafe extern "C" fn fmi2SetFMUstate(c: Fmi2Component, state: Fmi2FmuState) 
         }
         let bytes = i.states.bytes(state).unwrap_or_default().to_vec();
         match unpack(i, &bytes) {
-            Ok(()) => {
-                if i.state & (st::ERROR | st::STEP_FAILED | st::STEP_CANCELED) != 0 {
-                    i.state = st::STEP_COMPLETE;
-                }
-                Fmi2Status::Ok
-            }
+            Ok(()) => Fmi2Status::Ok,
             Err(e) => i.fail(CALL, &e),
         }
     };
@@ -699,7 +669,7 @@ pub unsafe extern "C" fn fmi2FreeFMUstate(
         ByAddress::Null | ByAddress::Slot(_, _, Kind::Null) => Fmi2Status::Ok,
         ByAddress::Itself(s) => {
             i.states.free(s);
-            i.warn(
+            i.forgive(
                 CALL,
                 "given the FMUstate itself where its address belongs (an fmi2FMUstate*); it was freed",
             )
@@ -803,8 +773,8 @@ pub unsafe extern "C" fn fmi2DeSerializeFMUstate(
         let Some(b) = (unsafe { slice(bytes as *const u8, size) }) else {
             return i.refuse(CALL, "serializedState is NULL");
         };
-        let check = split(b).and_then(|(_, model)| {
-            (i.desc.make)(i.resources.as_deref()).and_then(|mut m| m.restore(model))
+        let check = split(b).and_then(|p| {
+            (i.desc.make)(i.resources.as_deref()).and_then(|mut m| m.restore(p.model))
         });
         if let Err(e) = check {
             return i.refuse(CALL, &format!("not a state of this model: {e}"));

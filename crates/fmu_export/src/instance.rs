@@ -197,6 +197,14 @@ impl Instance {
         Fmi2Status::Warning
     }
 
+    /// A call did what its caller meant despite a slip: log the slip as a
+    /// warning and return fmi2OK (an importer that stops at any warning, as
+    /// fmusim does, goes on).
+    pub fn forgive(&self, call: &str, msg: &str) -> Fmi2Status {
+        self.log(Fmi2Status::Warning, 1, &format!("{call}: {msg}"));
+        Fmi2Status::Ok
+    }
+
     /// Log a call at the events category.
     pub fn event(&self, msg: &str) {
         self.log(Fmi2Status::Ok, 0, msg);

@@ -10,7 +10,8 @@
 //! the value references come from), `model` (the small trait a model
 //! implements), `instance` (the standard's state machine as data, logging,
 //! checks), `states` (the FMU states an instance made, so that no foreign
-//! pointer is followed), `abi` (all 34 `fmi2*` entry points, each behind `catch_unwind`),
+//! pointer is followed), `saved` (what a state's bytes hold: the time, the
+//! lifecycle stage, the model), `abi` (all 34 `fmi2*` entry points, each behind `catch_unwind`),
 //! and the models `controller` and `arena`.
 //!
 //! ## The ABI's invariants
@@ -23,8 +24,9 @@
 //!   Arrays and strings are read only after the NULL checks, for the
 //!   lengths given (the standard's contract, which cannot be checked).
 //! - `fmi2FreeFMUstate` given the state itself where its address belongs
-//!   (fmusim 0.0.39 does this) frees it once and returns fmi2Warning; a
-//!   double free is refused with fmi2Error. The last 256 freed states are
+//!   (fmusim 0.0.39 does this) frees it once, logs a warning and returns
+//!   fmi2OK (the call did what the caller meant); a double free is refused
+//!   with fmi2Error. The last 256 freed states are
 //!   remembered for this; their husks stay allocated so no address is
 //!   reused while it is remembered.
 //! - C enums (`fmi2Type`, `fmi2StatusKind`) are read as `int` and checked;
@@ -45,6 +47,7 @@ pub mod controller;
 pub mod docs;
 pub mod instance;
 pub mod model;
+pub mod saved;
 pub mod states;
 #[cfg(feature = "trivial")]
 pub mod trivial;

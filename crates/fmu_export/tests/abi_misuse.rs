@@ -103,8 +103,8 @@ fn fmusim_saving_and_restoring_with_the_state_in_place_of_its_address_works() {
         let after_save = steps(c, 40, 30);
         assert_eq!(
             fmi2FreeFMUstate(c, s as *mut Fmi2FmuState),
-            Fmi2Status::Warning,
-            "the state itself is freed, with a warning"
+            Fmi2Status::Ok,
+            "the state itself is freed (the warning goes to the logger)"
         );
         assert_eq!(
             fmi2FreeFMUstate(c, s as *mut Fmi2FmuState),
@@ -119,10 +119,7 @@ fn fmusim_saving_and_restoring_with_the_state_in_place_of_its_address_works() {
             Fmi2Status::Ok
         );
         assert_eq!(fmi2SetFMUstate(c, t), Fmi2Status::Ok);
-        assert_eq!(
-            fmi2FreeFMUstate(c, t as *mut Fmi2FmuState),
-            Fmi2Status::Warning
-        );
+        assert_eq!(fmi2FreeFMUstate(c, t as *mut Fmi2FmuState), Fmi2Status::Ok);
         assert_eq!(
             steps(c, 40, 30),
             after_save,
@@ -301,7 +298,8 @@ fn a_damaged_arena_state_is_refused_or_repaired_never_a_panic_mid_step() {
             fmi2SerializeFMUstate(c, s, bytes.as_mut_ptr() as *mut Fmi2Byte, n),
             Fmi2Status::Ok
         );
-        let (time, model) = bytes.split_at(8);
+        // The communication point and the stage, then the model's JSON.
+        let (time, model) = bytes.split_at(9);
         let edit = |f: &dyn Fn(&mut serde_json::Value)| -> Vec<u8> {
             let mut v: serde_json::Value = serde_json::from_slice(model).unwrap();
             f(&mut v);
