@@ -106,6 +106,9 @@ pub struct Robot {
     /// request that started it; no request: `control` `wander`, the
     /// protocol's get-free manoeuvre around the controller's own driving.
     trainer: Option<(Option<TrainRequest>, Trainer)>,
+    /// The command that answered `last_seq`: a frame sent again (its
+    /// answer lost or late) gets it again rather than a second step.
+    last_cmd: Option<Cmd>,
 }
 
 impl Robot {
@@ -259,6 +262,7 @@ impl Maker {
             seen: f64::NAN,
             saved_frames: self.frames,
             shared_frames: self.frames,
+            last_cmd: None,
             stale: false,
             format: Format::Json,
             trainer: None,
@@ -709,6 +713,13 @@ impl Service {
             r.handed = Some(t);
             return Answer::Answered;
         }
+        // The same frame again: the robot resent it (its answer was lost,
+        // or late behind the making of its controller). Answered as before.
+        if s.seq == r.last_seq
+            && let Some(c) = &r.last_cmd
+        {
+            return Answer::Cmd(*c);
+        }
         let refuse = |r: &mut Robot, error: String| {
             r.malformed += 1;
             Answer::Error(ErrorMsg {
@@ -760,6 +771,7 @@ impl Service {
                 r.stale = false;
                 let mut cmd = Cmd::from_core(s.seq, &c);
                 cmd.training = r.training();
+                r.last_cmd = Some(cmd);
                 Answer::Cmd(cmd)
             }
             Err(e) => refuse(r, e.to_string()),

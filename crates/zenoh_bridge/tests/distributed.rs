@@ -84,3 +84,57 @@ fn training_through_the_service_learns_what_the_simulator_learns_bit_for_bit() {
     );
     assert!(remote.state.zm_fear.iter().any(|&w| w < 0.0), "it learned");
 }
+
+/// A robot that starts before its service (both behind one router): its
+/// first frame is dropped, as no subscriber has heard of it yet, and is
+/// sent again until the service, once up, answers it.
+#[test]
+fn a_robot_started_before_its_service_is_answered_once_the_service_is_up() {
+    use operant_zenoh::messages::Sense;
+    use operant_zenoh::net::{free_loopback_endpoint, serve};
+    use operant_zenoh_wire::{Options, options::zenoh_config};
+    use zenoh::Wait;
+    let endpoint = free_loopback_endpoint().unwrap();
+    let hub = Options {
+        listen: vec![endpoint.clone()],
+        ..Options::default()
+    };
+    let mut c = zenoh_config(&hub).unwrap();
+    c.insert_json5("mode", "\"router\"").unwrap();
+    let router = zenoh::open(c).wait().unwrap();
+    let peer = Options {
+        connect: vec![endpoint],
+        ..Options::default()
+    };
+    let mut robot = Client::open(&peer, "early").unwrap();
+    robot.timeout = std::time::Duration::from_secs(8);
+    let asked = std::time::Instant::now();
+    let exchange = std::thread::spawn(move || {
+        let sense = Sense {
+            proximity: vec![0.0; 8],
+            light: vec![500.0; 8],
+            layout: Some(operant_zenoh::messages::LayoutDecl::Preset(
+                "khepera".into(),
+            )),
+            ..Sense::default()
+        };
+        robot.exchange(sense)
+    });
+    std::thread::sleep(std::time::Duration::from_millis(1500));
+    let running = serve(&peer, Config::default()).unwrap();
+    let cmd = exchange
+        .join()
+        .unwrap()
+        .expect("answered once the service is up");
+    assert_eq!(cmd.seq, 1);
+    assert!(asked.elapsed() >= std::time::Duration::from_millis(1500));
+    let st = running
+        .service
+        .lock()
+        .unwrap()
+        .status("early", 0.0)
+        .unwrap();
+    assert_eq!(st.frames, 1, "the frame sent again was stepped once");
+    running.stop().unwrap();
+    drop(router);
+}

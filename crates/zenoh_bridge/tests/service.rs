@@ -44,6 +44,36 @@ fn a_frame_gets_a_command_with_its_seq_and_learning_follows_collisions() {
     );
 }
 
+/// A robot resends a frame whose command it has not heard (lost, or late
+/// behind the making of its controller): the service answers it again with
+/// the same command and does not step, or learn from, the frame twice.
+#[test]
+fn a_frame_sent_again_gets_the_same_command_and_is_stepped_once() {
+    let mut s = Service::new(Config::default());
+    for k in 1..=20 {
+        s.on_sense("r1", &frame(k, k % 4 == 0), 0.1 * k as f64);
+    }
+    let before = s.robots["r1"].ctl.snapshot();
+    let first = cmd_of(s.on_sense("r1", &frame(21, true), 2.1));
+    let again = cmd_of(s.on_sense("r1", &frame(21, true), 2.6));
+    assert_eq!(first, again);
+    assert_eq!(s.status("r1", 2.6).unwrap().frames, 21);
+    let mut once = Service::new(Config::default());
+    for k in 1..=20 {
+        once.on_sense("r1", &frame(k, k % 4 == 0), 0.1 * k as f64);
+    }
+    assert_eq!(once.robots["r1"].ctl.snapshot(), before);
+    once.on_sense("r1", &frame(21, true), 2.1);
+    assert_eq!(
+        once.robots["r1"].ctl.snapshot(),
+        s.robots["r1"].ctl.snapshot(),
+        "the learned state is as if the frame came once"
+    );
+    // The next frame is stepped as usual.
+    assert_eq!(cmd_of(s.on_sense("r1", &frame(22, false), 2.7)).seq, 22);
+    assert_eq!(s.status("r1", 2.7).unwrap().frames, 22);
+}
+
 #[test]
 fn bad_frames_are_counted_explained_and_harm_no_other_robot() {
     let mut s = Service::new(Config::default());

@@ -11,6 +11,9 @@ use zenoh::handlers::FifoChannelHandler;
 use zenoh::qos::CongestionControl;
 use zenoh::sample::Sample;
 
+/// How often a frame is sent again while its command has not come.
+pub const RESEND: Duration = Duration::from_millis(500);
+
 /// One robot's connection to the service.
 pub struct Client {
     session: zenoh::Session,
@@ -61,16 +64,21 @@ impl Client {
         })
     }
 
-    /// Publish a frame (its `seq` is set here) and wait for the command that answers it.
+    /// Publish a frame (its `seq` is set here) and wait for the command that
+    /// answers it, sending the frame again every [`RESEND`] meanwhile: a
+    /// frame put before the service's subscription reached the router (a
+    /// service starting or restarting) is dropped there, and the service
+    /// answers a frame it already stepped with the same command.
     pub fn exchange(&mut self, mut sense: Sense) -> Result<Cmd, String> {
         self.seq += 1;
         sense.seq = self.seq;
         let bytes = Format::Json.encode(&sense)?;
-        self.sense.put(bytes).wait().map_err(|e| e.to_string())?;
-        let deadline = std::time::Instant::now() + self.timeout;
+        let now = std::time::Instant::now();
+        let deadline = now + self.timeout;
+        let mut resend = now;
         loop {
-            let left = deadline.saturating_duration_since(std::time::Instant::now());
-            if left.is_zero() {
+            let now = std::time::Instant::now();
+            if deadline <= now {
                 return Err(format!(
                     "no command on {} for seq {} within {:?} (is the service up and \
                      reachable, and does its access control let robot {:?} publish its sense?)",
@@ -80,6 +88,16 @@ impl Client {
                     self.robot
                 ));
             }
+            if now >= resend {
+                self.sense
+                    .put(bytes.clone())
+                    .wait()
+                    .map_err(|e| e.to_string())?;
+                resend = now + RESEND;
+            }
+            let left = deadline
+                .saturating_duration_since(now)
+                .min(resend.saturating_duration_since(now));
             if let Ok(Some(s)) = self.cmds.recv_timeout(left) {
                 let c: Cmd = Format::of(s.encoding()).decode(&s.payload().to_bytes())?;
                 if c.seq == self.seq {
