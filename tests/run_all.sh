@@ -5,7 +5,8 @@
 set -euo pipefail
 cd "$(dirname "$0")/.."
 
-log() { printf '\n== %s\n' "$*"; }
+# Each step's header carries the minutes and seconds since the start.
+log() { printf '\n== %s [%d:%02d]\n' "$*" $((SECONDS / 60)) $((SECONDS % 60)); }
 
 if ! command -v cargo >/dev/null 2>&1; then
   echo "cargo is not on PATH: install a Rust toolchain (rustup) first" >&2

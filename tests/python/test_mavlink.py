@@ -6,8 +6,11 @@ through MAVLink (Fig 11's protocol) with a vehicle whose speed lags the
 setpoint, the start's order and its refusals, the confirmed stop on every
 way out over UDP and TCP, and the faults."""
 
+import concurrent.futures
 import json
 import math
+import multiprocessing
+import pathlib
 import signal
 import socket
 import subprocess
@@ -85,6 +88,29 @@ def test_heartbeat_frame_type_mask_units_and_sign(link_exe):
     assert not any(c[0] in (176, 400) for c in rover.commands)
 
 
+def fig11_trial(link_exe, tmp_path, params, trial):
+    """One trial of Fig 11 through MAVLink: collision steps per 500 and cells
+    visited, untrained and after every 10 training collisions to 60."""
+    ev = ("wander", "--learn", "off", "--free-run", "--steps", "500", "--no-unstuck")
+    kw = {"tau": 0.3, "trace": True}
+    w = str(pathlib.Path(tmp_path) / f"w{trial}.json")
+    r, code, err = run(link_exe, 100 + trial, *ev, "--params", params, rover_kw=kw)
+    assert code == 0, err
+    curve, cells = [r.contact_steps], [r.cells()]
+    for k in range(1, 7):
+        seed = 10 * trial + k
+        _, code, err = run(
+            link_exe, seed, "explore", "--free-run", "--collisions", "10", "--seed", str(seed), "--weights", w, "--params", params,
+            rover_kw=kw,
+        )
+        assert code == 0, err
+        r, code, err = run(link_exe, 1000 * trial + k, *ev, "--weights", w, rover_kw=kw)
+        assert code == 0, err
+        curve.append(r.contact_steps)
+        cells.append(r.cells())
+    return curve, cells
+
+
 def test_the_rover_learns_to_avoid_obstacles_through_mavlink(link_exe, tmp_path):
     # Fig 11's protocol through MAVLink: 5 trials; a 500-step run with
     # learning off from a new start (stuck when stuck) before training and
@@ -105,27 +131,13 @@ def test_the_rover_learns_to_avoid_obstacles_through_mavlink(link_exe, tmp_path)
     # steps (docs/findings.md).
     params = tmp_path / "gain.toml"
     params.write_text("conditioned_gain = 30.0\nescape_hold = 5\n")
-    curves, covered = [], []
-    ev = ("wander", "--learn", "off", "--free-run", "--steps", "500", "--no-unstuck")
-    kw = {"tau": 0.3, "trace": True}
-    for trial in range(5):
-        w = str(tmp_path / f"w{trial}.json")
-        r, code, err = run(link_exe, 100 + trial, *ev, "--params", str(params), rover_kw=kw)
-        assert code == 0, err
-        curve, cells = [r.contact_steps], [r.cells()]
-        for k in range(1, 7):
-            seed = 10 * trial + k
-            _, code, err = run(
-                link_exe, seed, "explore", "--free-run", "--collisions", "10", "--seed", str(seed), "--weights", w, "--params", str(params),
-                rover_kw=kw,
-            )
-            assert code == 0, err
-            r, code, err = run(link_exe, 1000 * trial + k, *ev, "--weights", w, rover_kw=kw)
-            assert code == 0, err
-            curve.append(r.contact_steps)
-            cells.append(r.cells())
-        curves.append(curve)
-        covered.append(cells)
+    # The trials are independent: each in a process of its own, all at once
+    # (the vehicle is Python, one thread at a time per process; in lockstep
+    # no trial depends on the wall clock).
+    ctx = multiprocessing.get_context("spawn")
+    with concurrent.futures.ProcessPoolExecutor(5, mp_context=ctx) as pool:
+        jobs = [pool.submit(fig11_trial, str(link_exe), str(tmp_path), str(params), t) for t in range(5)]
+        curves, covered = zip(*(j.result() for j in jobs))
     medians = [sorted(c[k] for c in curves)[2] for k in range(7)]
     cells = [sorted(c[k] for c in covered)[2] for k in range(7)]
     print("median collision steps per 500 at 0, 10, ..., 60 training collisions:", medians, curves)
