@@ -52,7 +52,7 @@ log "cargo fmt --check"
 cargo fmt --all -- --check
 
 log "cargo clippy --all-targets"
-cargo clippy --workspace --all-targets --quiet -- -D warnings
+cargo clippy --workspace --all-targets --features operant-zenoh/bench-examples --quiet -- -D warnings
 
 log "cargo xtask fmu (dist/*.fmu, loaded by the importer tests)"
 cargo xtask fmu
@@ -104,10 +104,35 @@ if [ "${OPERANT_BUILD_ZENOHD:-1}" = 1 ] && [ -z "${OPERANT_ZENOHD:-}" ]; then
   export OPERANT_ZENOHD="$cache/zenohd"
 fi
 
+# A venv with the pins: made once per machine in $cachedir (venv-KEY, keyed
+# by the python, the venv options, the pip arguments and
+# tests/requirements.txt) and linked into the clone as $1; a directory of
+# your own there is kept and brought up to the pins instead.
+# OPERANT_VENV_CACHE=0 makes it in the clone.
+venv() {
+  local link=$1 python=$2 opts=$3
+  shift 3
+  if [ -d "$link" ] && [ ! -L "$link" ] || [ "${OPERANT_VENV_CACHE:-1}" != 1 ]; then
+    [ -x "$link/bin/python" ] || "$python" -m venv $opts "$link"
+    "$link/bin/python" -m pip install --quiet --disable-pip-version-check "$@"
+    return
+  fi
+  local key dir
+  key=$({ "$python" --version; echo "$opts" "$@"; cat tests/requirements.txt; } | sha256sum | cut -c1-16)
+  dir="$cachedir/venv${link#.venv}-$key"
+  if [ ! -f "$dir/.complete" ]; then
+    rm -rf "$dir"
+    mkdir -p "$cachedir"
+    "$python" -m venv $opts "$dir"
+    "$dir/bin/python" -m pip install --quiet --disable-pip-version-check "$@"
+    touch "$dir/.complete"
+  fi
+  ln -sfn "$dir" "$link"
+}
+
 if ls tests/python/test_*.py >/dev/null 2>&1; then
   log "python venv (.venv) with tests/requirements.txt"
-  [ -x .venv/bin/python ] || python3 -m venv .venv
-  .venv/bin/python -m pip install --quiet --disable-pip-version-check -r tests/requirements.txt
+  venv .venv python3 "" -r tests/requirements.txt
   log "pytest tests/python"
   .venv/bin/python -m pytest -q --durations=25 tests/python
 fi
@@ -116,8 +141,7 @@ fi
 # from /usr/bin/python3 with the system site packages, and gets the same pins.
 if ls tests/enki/test_*.py >/dev/null 2>&1; then
   log "python venv (.venv-enki, system python + python3-enki2)"
-  [ -x .venv-enki/bin/python ] || /usr/bin/python3 -m venv --system-site-packages .venv-enki
-  .venv-enki/bin/python -m pip install --quiet --disable-pip-version-check \
+  venv .venv-enki /usr/bin/python3 --system-site-packages \
     -c tests/requirements.txt pytest fmpy numpy eclipse-zenoh
   log "pytest tests/enki"
   .venv-enki/bin/python -m pytest -q --durations=5 tests/enki

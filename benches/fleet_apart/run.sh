@@ -10,7 +10,7 @@ set -euo pipefail
 cd "$(dirname "$0")/../.."
 rounds=${1:-6}
 robots=${2:-1000}
-cargo build --release -q -p operant-zenoh --bin operant-zenoh --example fleet
+cargo build --release -q -p operant-zenoh --features bench-examples --bin operant-zenoh --example fleet
 exe=target/release/operant-zenoh
 fleet=target/release/examples/fleet
 tmp=$(mktemp -d)
