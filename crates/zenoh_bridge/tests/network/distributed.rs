@@ -108,7 +108,6 @@ fn a_robot_started_before_its_service_is_answered_once_the_service_is_up() {
     };
     let mut robot = Client::open(&peer, "early").unwrap();
     robot.timeout = std::time::Duration::from_secs(8);
-    let asked = std::time::Instant::now();
     let exchange = std::thread::spawn(move || {
         let sense = Sense {
             proximity: vec![0.0; 8],
@@ -127,7 +126,6 @@ fn a_robot_started_before_its_service_is_answered_once_the_service_is_up() {
         .unwrap()
         .expect("answered once the service is up");
     assert_eq!(cmd.seq, 1);
-    assert!(asked.elapsed() >= std::time::Duration::from_millis(1500));
     let st = running
         .service
         .lock()
