@@ -31,13 +31,19 @@ def dist():
     return DIST
 
 
+# cargo's environment: the test command's (CARGO_INCREMENTAL=0) unless set.
+CARGO_ENV = {"CARGO_INCREMENTAL": "0", **os.environ}
+
+
 @functools.cache
 def _test_build():
     """`cargo test --workspace --no-run`: the build `cargo test` made (a no-op
     after it), so the binaries here have its features and no second copy of
     zenoh and its dependencies is built (`cargo build -p X` unifies features
-    per package and would build one for each)."""
-    subprocess.run(["cargo", "test", "--workspace", "--no-run", "-q"], cwd=ROOT, check=True)
+    per package and would build one for each). Without incremental caches,
+    as the test command builds (tests/run_all.sh): a pytest run after it
+    would otherwise build the whole workspace again."""
+    subprocess.run(["cargo", "test", "--workspace", "--no-run", "-q"], cwd=ROOT, check=True, env=CARGO_ENV)
 
 
 def cargo_bin(package):
@@ -46,7 +52,7 @@ def cargo_bin(package):
     exe = pathlib.Path(os.environ.get("CARGO_TARGET_DIR", ROOT / "target")) / "debug" / package
     if not exe.exists():
         # cargo test builds a package's binary only for its integration tests.
-        subprocess.run(["cargo", "build", "-q", "-p", package], cwd=ROOT, check=True)
+        subprocess.run(["cargo", "build", "-q", "-p", package], cwd=ROOT, check=True, env=CARGO_ENV)
     return exe
 
 
